@@ -25,17 +25,29 @@ Commands
 Outputs
     =========  =============  ===========================================================
     obs        (shape,) float  the observation (Box), as float64
-    reward     float           the reward of the last ``step``; 0 at the start of a trial
+    reward     float           the reward of the last ``step`` (or ``rewards``' value); 0 at the
+                               start of a trial
     done       bool            Gymnasium's ``terminated``: the state is terminal
     truncated  bool            Gymnasium's ``truncated`` (a time limit): the trial ends,
                                the state is not terminal
     =========  =============  ===========================================================
 
+Reward
+    The environment's own by default. ``rewards: {terminated: -1.0, step: 0.0}``
+    replaces it: ``terminated`` on the transition that Gymnasium reports as
+    ``terminated``, ``step`` on every other one (a truncated one included, since
+    its state is not terminal). This is the 1983 pole balancer's failure signal
+    on CartPole-v1 (whose own reward is +1 on every step, the failing one too):
+    what the cartpole world's ``rewards: {failure: -1.0, step: 0.0}`` gives, and
+    Gymnasium's ``sutton_barto_reward=True``, for any environment. The
+    per-trial ``trial_return`` then sums the replaced reward; on CartPole-v1 the
+    environment's return is still ``trial_steps``.
+
 Arguments
     ``id`` (the registered id, e.g. ``CartPole-v1``; ``module:Id`` imports the
-    module first, as ``gymnasium.make`` does) and ``kwargs`` (passed to
-    ``gymnasium.make``). Shapes are read from a throwaway environment at
-    validation (cached per id and kwargs).
+    module first, as ``gymnasium.make`` does), ``kwargs`` (passed to
+    ``gymnasium.make``) and ``rewards`` (above). Shapes are read from a
+    throwaway environment at validation (cached per id and kwargs).
 
 Checkpoints
     An environment's internal state is opaque, so ``state_dict`` pickles the
@@ -50,7 +62,7 @@ import pickle
 from typing import Any, ClassVar
 
 import numpy as np
-from pydantic import Field, ValidationInfo, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator, model_validator
 
 from ..module import In, Out, Params, world
 from .base import World
@@ -113,9 +125,18 @@ def _read_spaces(env_id: str, kwargs: dict) -> dict[str, Any]:
     return info
 
 
+class RewardOverride(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    terminated: float = Field(description="reward of the transition Gymnasium reports as terminated "
+                              "(e.g. -1.0: the 1983 pole balancer's failure signal)")
+    step: float = Field(0.0, description="reward of every other transition (truncated ones included)")
+
+
 class GymnasiumParams(Params):
     kwargs: dict[str, Any] = Field(default_factory=dict, description="keyword arguments of gymnasium.make")
     id: str = Field(description="registered Gymnasium id, e.g. CartPole-v1 (module:Id imports module first)")
+    rewards: RewardOverride | None = Field(None, description="replace the environment's reward: terminated on "
+                                           "a terminating transition, step on every other (default: keep it)")
 
     @field_validator("id")
     @classmethod
@@ -215,8 +236,11 @@ class GymnasiumWorld(World):
             actions = np.clip(np.rint(cmd), 0, info["n"] - 1).astype(np.int64) + info["start"]
         else:
             actions = np.clip(cmd, info["low"], info["high"]).astype(info["act_dtype"])
+        override = self.params.rewards
         for b, a in zip(rows, actions):
             obs, reward, terminated, truncated, _ = self.envs[b].step(int(a) if info["discrete"] else a)
+            if override is not None:
+                reward = override.terminated if terminated else override.step
             out["obs"][b] = obs
             out["reward"][b] = float(reward)
             out["done"][b] = bool(terminated)
