@@ -5,7 +5,7 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 
-.PHONY: demo test test-all reproduce bench lint clean
+.PHONY: demo test test-all reproduce bench bench-sb3 lint clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -27,6 +27,12 @@ reproduce: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/overhead.py
+
+# animat's pole balancers against SB3's PPO/A2C/DQN on CartPole-v1 (issue 5); needs the extra bench
+# (stable-baselines3, torch==2.13.0 CPU). Options: make bench-sb3 BENCH_ARGS="--seeds 5 --budget 200000"
+bench-sb3: $(STAMP)
+	$(BIN)/python -m pip install --quiet -e '.[bench]'
+	$(BIN)/python benchmarks/cartpole_vs_sb3.py $(BENCH_ARGS)
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
