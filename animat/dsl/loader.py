@@ -9,6 +9,7 @@ points at the value.
 from __future__ import annotations
 
 import copy
+import re
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -18,6 +19,20 @@ from .errors import Path, Problem, ScenarioError
 
 Mark = tuple[str, int, int]  # file, line (1-based), column (1-based)
 DOTTED_KEYS = ("sweep", "quick")  # top-level mappings keyed by dotted param paths
+
+
+class SafeLoader(yaml.SafeLoader):
+    """PyYAML's safe loader, reading ``1e-6`` as a number as YAML 1.2 does (YAML 1.1 wants ``1.0e-6``:
+    a learning rate written the way everyone writes it would otherwise arrive as a string)."""
+
+
+SafeLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float", re.compile(r"^[-+]?[0-9][0-9_]*(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"), list("-+0123456789"))
+
+
+def parse_value(text: str) -> Any:
+    """One YAML value, read as the scenario loader reads it (``--set`` values, rule files)."""
+    return yaml.load(text, Loader=SafeLoader)
 
 
 @dataclass
@@ -57,7 +72,7 @@ def _mark(file: str, node: yaml.Node) -> Mark:
 
 def load_text(text: str, file: str = "<string>") -> Document:
     """Parse YAML text into a :class:`Document`; syntax errors become a :class:`ScenarioError`."""
-    loader = yaml.SafeLoader(text)
+    loader = SafeLoader(text)
     try:
         root = loader.get_single_node()
         doc = Document(file, None)
@@ -152,7 +167,7 @@ def apply_overrides(doc: Document, overrides: list[str]) -> Document:
             problems.append(Problem("--set", n, 1, key, "empty key in path"))
             continue
         try:
-            value = yaml.safe_load(raw) if raw.strip() else ""
+            value = parse_value(raw) if raw.strip() else ""
         except yaml.YAMLError:
             value = raw
         node = doc.data

@@ -198,3 +198,12 @@ def test_a_phase_may_not_change_world_shapes(tmp_path):
     text = BASE.replace("schedule: {trials: 3}", "schedule: {phases: [{name: a, trials: 2, world: {states: 9}}]}")
     assert problems(tmp_path, text) == [
         "s.yaml:8:49: schedule.phases[0].world: a phase may not change the world's port shapes ({'states': 5} here)"]
+
+
+def test_exponent_without_a_dot_is_a_number(tmp_path):
+    # YAML 1.1 (PyYAML) reads 1e-3 as a string; the scenario loader reads it as YAML 1.2 does.
+    path = tmp_path / "s.yaml"
+    path.write_text(BASE.replace("lam: 0.5", "lam: 0.5, lr: 1e-3"))
+    assert load_scenario(str(path)).module_params["critic"].lr.start == 0.001
+    s = load_scenario(str(path), ["agent.modules.critic.lr=2E-4"])
+    assert s.module_params["critic"].lr.start == 0.0002
