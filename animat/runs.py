@@ -109,6 +109,7 @@ def run_job(doc: Document, job: Job, out: Path, progress=None, holder: dict | No
     status = "complete" if finished else "interrupted"
     state = sim.state_dict()
     state["meta/status"] = np.array(status)
+    state["meta/runs"], state["meta/cell"] = np.array(job.runs), np.array(job.cell)
     atomic_savez(ckpt, state)
     if finished:
         part = {f"col/{k}": v for k, v in sim.recorder.table().items()}

@@ -186,7 +186,7 @@ class FigureSpec(Strict):
     ports over trials), maze_policy (preferred moves and values of a grid maze, from probes)."""
 
     kind: Literal["learning_curve", "sweep", "bars", "probe_curve", "maze_policy", "receptive_fields",
-                  "output_map"]
+                  "output_map", "response_map"]
     metric: str | None = None
     reference: list[float] = Field(default_factory=list, description="bars: the predicted values")
     ports: list[str] = Field(default_factory=list, description="probe_curve: recorded ports to draw")
@@ -208,15 +208,27 @@ class FigureSpec(Strict):
     title: str = ""
     file: str | None = None
     ylim: list[float] | None = Field(None, min_length=2, max_length=2, description="[low, high] of the y axis")
+    log: bool = Field(False, description="learning_curve: a logarithmic y axis")
+    input: str | None = Field(None, description="response_map: the port the grid replaces (world.state, a module's)")
+    dims: list[int] = Field(default_factory=list, description="response_map: the two components of input swept")
+    ranges: list[list[float]] = Field(default_factory=list, description="response_map: [low, high] of each")
+    fixed: list[float] = Field(default_factory=list, description="response_map: the other components (default 0)")
+    grid: int = Field(41, ge=2, le=201, description="response_map: points along each axis")
+    component: int = Field(0, ge=0, description="response_map: which component of output to draw")
+    labels: list[str] = Field(default_factory=list, description="response_map: the two axis labels")
 
     @model_validator(mode="after")
     def _needs(self) -> FigureSpec:
         need = {"learning_curve": ["metric"], "sweep": ["metric", "x"], "bars": ["metric"],
                 "probe_curve": ["ports"], "maze_policy": ["policy", "values"],
-                "receptive_fields": ["centres", "info"], "output_map": ["points", "output"]}[self.kind]
+                "receptive_fields": ["centres", "info"], "output_map": ["points", "output"],
+                "response_map": ["input", "dims", "ranges", "output"]}[self.kind]
         missing = [k for k in need if not getattr(self, k)]
         if missing:
             raise ValueError(f"a {self.kind} figure needs {' and '.join(missing)}")
+        if self.kind == "response_map" and (len(self.dims) != 2 or len(self.ranges) != 2
+                                            or any(len(r) != 2 for r in self.ranges)):
+            raise ValueError("a response_map figure needs two dims and two [low, high] ranges")
         return self
 
 

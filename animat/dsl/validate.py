@@ -302,7 +302,17 @@ def _check_refs(spec: ScenarioSpec, graph: Graph, world_cls, doc: Document, axes
         for key in [k for k in (f.x, f.series, *f.best_over) if k]:
             if key not in axes:
                 problems.append(doc.problem(path, f"'{key}' is not a sweep axis{suggest(key, axes)}"))
-        named = [(k, getattr(f, k)) for k in ("policy", "values", "centres", "info", "weights", "points", "output")]
+        named = [(k, getattr(f, k)) for k in ("policy", "values", "centres", "info", "weights", "points", "output")
+                 if not (f.kind == "response_map" and k == "output")]
+        if f.kind == "response_map":  # live ports of the rebuilt agent, not recordings
+            shape = port(f.input, path + ("input",)) if f.input else None
+            if shape is not None and (len(shape) != 1 or any(not 0 <= d < shape[0] for d in f.dims)):
+                problems.append(doc.problem(path + ("dims",), f"'{f.input}' has shape {shape}: dims must index "
+                                            "its one axis"))
+            elif shape is not None and f.fixed and len(f.fixed) != shape[0]:
+                problems.append(doc.problem(path + ("fixed",), f"{shape[0]} numbers expected"))
+            if f.output:
+                port(f.output, path + ("output",))
         for key, p in [*((("ports", j), p) for j, p in enumerate(f.ports)), *(((k,), p) for k, p in named)]:
             if p and p not in recorded:
                 problems.append(doc.problem(path + key, f"'{p}' is not recorded; add it to record:"))

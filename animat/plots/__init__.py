@@ -49,5 +49,9 @@ def _draw(scenario, merged: dict, summary: dict, probes: dict, f, path: Path) ->
         maze_policy(scenario, probes, f, path)
     elif f.kind == "receptive_fields":
         receptive_fields(scenario, probes, f, path)
+    elif f.kind == "response_map":
+        from .response import response_map
+
+        response_map(scenario, path.parent.parent, f, path)
     else:
         output_map(scenario, probes, f, path)

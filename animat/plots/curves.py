@@ -49,6 +49,8 @@ def learning_curve(scenario, merged: dict, f, path: Path) -> None:
     ax.set_title(f.title or f"{scenario.name}: {f.metric} (mean ± sd over {scenario.spec.runs} runs)")
     if scenario.cells and len(merged) <= 12:
         ax.legend(fontsize=7)
+    if f.log:
+        ax.set_yscale("log")
     if f.ylim:
         ax.set_ylim(*f.ylim)
     _save(fig, path)

@@ -1,0 +1,120 @@
+"""What a trained agent does over a grid of its inputs: the learned force of the pole balancer over
+(θ, θ̇), the learned steering over two range readings — drawn from the final checkpoint.
+
+The run's last state is loaded into a fresh :class:`~animat.scheduler.Simulation` of G = grid²
+copies of one run, the world's flags (``done``, events) cleared and its reward 0; the chosen input port (a world output or a module output) is overwritten with
+the grid points, every module downstream of it steps once with learning off and no exploration
+noise (``deterministic``), and the chosen output port is read. Nothing is written back to the run.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from .curves import _save
+
+
+def evaluate_grid(scenario, run_dir: Path, f) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(xs, ys, values[ny, nx]) of ``f.output`` over ``f.ranges`` of ``f.input``'s ``f.dims``."""
+    from ..graph import parse_ref
+    from ..runs import load_npz, plan_jobs
+    from ..scheduler import Simulation
+
+    if scenario.cells:  # a sweep: the first cell's agent
+        scenario = scenario.cell(scenario.cells[0])
+    state, job_runs = _checkpoint_of(scenario, run_dir, f.run, plan_jobs, load_npz)
+    row = job_runs.index(f.run)
+    n = f.grid
+    xs = np.linspace(*f.ranges[0], n)
+    ys = np.linspace(*f.ranges[1], n)
+    sim = Simulation(scenario, np.full(n * n, f.run))
+    B = n * n
+    picked = {}
+    for k, v in state.items():
+        v = np.asarray(v)
+        if k.startswith(("world/", "prev/")) or "/state/" in k or "/out/" in k:
+            picked[k] = np.repeat(v[row:row + 1], B, axis=0) if v.ndim and v.shape[0] == len(job_runs) else v
+    _load_components(sim, picked)
+    sim.ctx.learn, sim.ctx.deterministic = False, True
+    sim.ctx.active[:] = True
+    src, out = parse_ref(f.input), parse_ref(f.output)
+    points = np.array(f.fixed or [0.0] * _port(sim, src).shape[1], dtype=float)
+    grid = np.repeat(points[None, :], B, axis=0)
+    gx, gy = np.meshgrid(xs, ys)
+    grid[:, f.dims[0]], grid[:, f.dims[1]] = gx.ravel(), gy.ravel()
+    downstream = _downstream(scenario.graph, src.module)
+    for name, arr in sim.world.out.items():  # a live, non-terminal state: no failure, no reward
+        if arr.dtype == np.bool_ or name == "reward":
+            arr[...] = 0
+    if src.module == "world":
+        sim.world.out[src.port][...] = grid
+    for name, (step, x) in zip(scenario.graph.order, sim.plan):
+        if name == src.module:
+            sim.modules[name].out[src.port][...] = grid
+        elif name in downstream:
+            step(x, sim.ctx)
+    value = np.asarray(_port(sim, out), dtype=float).reshape(B, -1)[:, f.component]
+    return xs, ys, value.reshape(n, n)
+
+
+def response_map(scenario, run_dir: Path, f, path: Path) -> None:
+    """An image of the output over the two chosen input dimensions (others at ``fixed``)."""
+    import matplotlib.pyplot as plt
+
+    xs, ys, v = evaluate_grid(scenario, run_dir, f)
+    fig, ax = plt.subplots(figsize=(5.2, 4.2))
+    im = ax.pcolormesh(xs, ys, v, shading="auto", cmap="coolwarm")
+    fig.colorbar(im, ax=ax, label=f.output + (f"[{f.component}]" if f.component else ""))
+    labels = f.labels or [f"{f.input}[{d}]" for d in f.dims]
+    ax.set_xlabel(labels[0])
+    ax.set_ylabel(labels[1])
+    ax.set_title(f.title or f"{scenario.name}: {f.output} after training (run {f.run})", fontsize=9)
+    _save(fig, path)
+
+
+def _port(sim, ref) -> np.ndarray:
+    return sim.world.out[ref.port] if ref.module == "world" else sim.modules[ref.module].out[ref.port]
+
+
+def _downstream(graph, start: str) -> set[str]:
+    """Modules that read ``start`` (directly or through others) within the same tick."""
+    reached, frontier = set(), {start}
+    while frontier:
+        nxt = set()
+        for name in graph.order:
+            if name in reached or name == start:
+                continue
+            if any(not ref.delayed and ref.module in frontier for ref in graph.sources[name].values()):
+                nxt.add(name)
+        reached |= nxt
+        frontier = nxt
+    return reached
+
+
+def _checkpoint_of(scenario, run_dir: Path, run: int, plan_jobs, load_npz) -> tuple[dict, list[int]]:
+    if run >= scenario.spec.runs:
+        raise ValueError(f"run {run} does not exist (the scenario has {scenario.spec.runs} runs)")
+    for ckpt in sorted((run_dir / "checkpoints").glob("job-*.npz")):
+        state = load_npz(ckpt)
+        if "meta/runs" in state and int(state["meta/cell"]) == 0 and run in state["meta/runs"].tolist():
+            return state, state["meta/runs"].tolist()
+    for job in plan_jobs(scenario):  # run directories written before meta/runs was saved
+        ckpt = run_dir / "checkpoints" / f"job-{job.index:04d}.npz"
+        if job.cell == 0 and run in job.runs and ckpt.exists():
+            return load_npz(ckpt), list(job.runs)
+    raise FileNotFoundError(f"no checkpoint in {run_dir / 'checkpoints'} holds run {run}")
+
+
+def _load_components(sim, d: dict) -> None:
+    comps = {"world": sim.world, **sim.modules}
+    for cname, comp in comps.items():
+        comp.load_state_dict({k.split("/", 2)[2]: d[k] for k in d if k.startswith(f"{cname}/state/")})
+        for k, v in comp.out.items():
+            key = f"{cname}/out/{k}"
+            if key in d:
+                v[...] = d[key]
+    for i, buf in enumerate(sim.prev.values()):
+        if f"prev/{i}" in d:
+            buf[...] = d[f"prev/{i}"]
