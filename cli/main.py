@@ -245,6 +245,42 @@ def reproduce(
     raise typer.Exit(code)
 
 
+@app.command()
+def compare(
+    run_dirs: list[Path] = typer.Argument(..., metavar="DIR...", help="Run directories to draw on one plot."),
+    metric: str = typer.Option("trial_steps", "--metric", help="A per-trial column of metrics.csv."),
+    log: bool = typer.Option(False, "--log", help="A logarithmic y axis (balance times)."),
+    out: Path = typer.Option(Path("compare.png"), "-o", "--out", help="The figure file (PNG)."),
+    label: list[str] = typer.Option([], "--label", help="A legend label per DIR (default: the scenario name)."),
+    phase: str | None = typer.Option(None, "--phase", help="Only trials of this phase."),
+) -> None:
+    """Draw one learning curve per run directory on one plot (e.g. each pole-balancing learner)."""
+    import json
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from animat.plots.curves import compare_curves, read_metrics_csv
+
+    if label and len(label) != len(run_dirs):
+        typer.echo(f"--label: {len(run_dirs)} labels expected (one per DIR), got {len(label)}", err=True)
+        raise typer.Exit(2)
+    series = []
+    for i, d in enumerate(run_dirs):
+        try:
+            name = label[i] if label else json.loads((d / "summary.json").read_text())["scenario"]
+            series.append((name, read_metrics_csv(d)))
+        except (OSError, ValueError, KeyError) as exc:
+            typer.echo(f"{d}: not a finished run directory ({exc})", err=True)
+            raise typer.Exit(2) from None
+    try:
+        compare_curves(series, metric, out, log=log, phase=phase)
+    except KeyError as exc:
+        typer.echo(str(exc.args[0]), err=True)
+        raise typer.Exit(2) from None
+    typer.echo(str(out))
+
+
 def main() -> None:
     try:
         app()  # usage errors and exits are handled by typer; anything else is a bug

@@ -130,3 +130,55 @@ def probe_curve(scenario, probes: dict, f, path: Path) -> None:
             ax.legend(fontsize=7)
     fig.suptitle(f.title or f"{scenario.name}: {', '.join(f.ports)} (mean ± sd over runs)")
     _save(fig, path)
+
+
+def read_metrics_csv(run_dir: Path) -> dict[str, np.ndarray]:
+    """A run directory's metrics.csv as columns (numbers as float, ``phase`` and ``cell`` as text)."""
+    import csv
+
+    with open(Path(run_dir) / "metrics.csv", newline="", encoding="utf-8") as fh:
+        rows = list(csv.reader(fh))
+    if not rows:
+        raise ValueError(f"{run_dir}/metrics.csv is empty")
+    head, body = rows[0], rows[1:]
+    out = {}
+    for j, name in enumerate(head):
+        col = [r[j] for r in body]
+        try:
+            out[name] = np.array([float(v) if v != "" else np.nan for v in col])
+        except ValueError:
+            out[name] = np.array(col)
+    return out
+
+
+def compare_curves(series: list[tuple[str, dict[str, np.ndarray]]], metric: str, path: Path, log: bool = False,
+                   title: str = "", phase: str | None = None) -> None:
+    """One learning curve per run directory on one plot: the median over runs of ``metric`` per trial,
+    with a band between the runs' 25th and 75th percentiles (robust on a log axis, where ±sd is not).
+    A run that stopped early (its stop criterion met) carries its last value forward, so that the
+    mean is over every run at every trial."""
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.8, 4.2))
+    for label, t in series:
+        if metric not in t:
+            raise KeyError(f"{label}: no column '{metric}' in metrics.csv (columns: {', '.join(t)})")
+        keep = np.ones(len(t["run"]), bool) if phase is None else t["phase"] == phase
+        runs = np.unique(t["run"][keep])
+        n = int(max(np.sum(keep & (t["run"] == r)) for r in runs))
+        grid = np.empty((len(runs), n))
+        for i, r in enumerate(runs):
+            v = t[metric][keep & (t["run"] == r)]
+            grid[i, : len(v)] = v
+            grid[i, len(v):] = v[-1]
+        x = np.arange(1, n + 1)
+        line, = ax.plot(x, np.median(grid, axis=0), label=f"{label} ({len(runs)} runs)")
+        lo, hi = np.percentile(grid, [25, 75], axis=0)
+        ax.fill_between(x, lo, hi, color=line.get_color(), alpha=0.2, lw=0)
+    ax.set_xlabel("trial")
+    ax.set_ylabel(metric)
+    if log:
+        ax.set_yscale("log")
+    ax.legend(fontsize=8)
+    ax.set_title(title or f"{metric} per trial (median; band: 25–75th percentile of runs)", fontsize=9)
+    _save(fig, path)

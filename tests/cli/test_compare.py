@@ -1,0 +1,56 @@
+"""animat compare: several run directories' learning curves on one plot."""
+
+import textwrap
+
+import numpy as np
+from typer.testing import CliRunner
+
+from animat.cli.main import app
+from animat.plots.curves import read_metrics_csv
+
+WALK = textwrap.dedent("""\
+    name: walk-{lam}
+    seed: 3
+    runs: 2
+    world: {{type: random_walk, states: 5}}
+    agent:
+      modules:
+        code: {{type: onehot, inputs: {{index: world.state}}, size: 5}}
+        critic: {{type: td_critic, inputs: {{features: code.out, reward: world.reward, done: world.done}}, lam: {lam}}}
+    schedule: {{trials: 4}}
+    """)
+
+
+def _run(tmp_path, lam):
+    path = tmp_path / f"w{lam}.yaml"
+    path.write_text(WALK.format(lam=lam))
+    out = tmp_path / "runs"
+    r = CliRunner().invoke(app, ["run", str(path), "--out", str(out), "-q", "--no-figures"])
+    assert r.exit_code == 0, r.output
+    return next((out / f"walk-{lam}").iterdir())
+
+
+def test_two_runs_on_one_plot(tmp_path):
+    a, b = _run(tmp_path, 0.0), _run(tmp_path, 0.9)
+    fig = tmp_path / "c.png"
+    r = CliRunner().invoke(app, ["compare", str(a), str(b), "--log", "-o", str(fig)])
+    assert r.exit_code == 0, r.output
+    assert fig.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    t = read_metrics_csv(a)
+    assert t["run"].tolist() == [0, 0, 0, 0, 1, 1, 1, 1]
+    assert t["phase"].tolist() == ["main"] * 8
+    assert np.all(t["trial_steps"] >= 2)  # a walk from the centre of 5 states takes at least 2 steps
+
+
+def test_errors_are_one_line(tmp_path):
+    a = _run(tmp_path, 0.0)
+    r = CliRunner().invoke(app, ["compare", str(a), "--metric", "balance", "-o", str(tmp_path / "c.png")])
+    assert r.exit_code == 2
+    assert r.output.strip() == ("walk-0.0: no column 'balance' in metrics.csv "
+                                "(columns: run, phase, trial, trial_steps, trial_return, truncated)")
+    r = CliRunner().invoke(app, ["compare", str(a), str(a), "--label", "x", "-o", str(tmp_path / "c.png")])
+    assert r.exit_code == 2
+    assert r.output.strip() == "--label: 2 labels expected (one per DIR), got 1"
+    r = CliRunner().invoke(app, ["compare", str(tmp_path), "-o", str(tmp_path / "c.png")])
+    assert r.exit_code == 2
+    assert r.output.startswith(f"{tmp_path}: not a finished run directory")
