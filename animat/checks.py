@@ -48,10 +48,11 @@ def _inputs(cls: type[Module], B: int, rng: np.random.Generator, steps: int) -> 
 
 
 def standalone(cls: type[Module], params: dict | None = None, inputs: dict | None = None, batch: int = 1,
-               seed: int = 0, name: str = "m") -> Module:
+               seed: int = 0, name: str = "m", world: dict | None = None) -> Module:
     """Build one module outside a scenario (for tests): ``params`` as in YAML, ``inputs`` the
-    shapes of its connected inputs (without the batch axis). Returns it reset."""
-    mod = _make(cls, params or {}, inputs or {}, np.arange(batch), seed, name)
+    shapes of its connected inputs (without the batch axis), ``world`` a world spec
+    (``{"type": ..., params}``) whose view a sensor reads. Returns it reset."""
+    mod = _make(cls, params or {}, inputs or {}, np.arange(batch), seed, name, world)
     mod.reset(np.ones(batch, bool))
     return mod
 
@@ -79,10 +80,24 @@ def step_context(batch: int = 1, learn: bool = True, deterministic: bool = False
 
 
 def _build(cls: type[Module], runs: np.ndarray, seed: int = 3) -> Module:
-    return _make(cls, cls.example.get("params", {}), cls.example.get("inputs", {}), runs, seed, "m")
+    return _make(cls, cls.example.get("params", {}), cls.example.get("inputs", {}), runs, seed, "m",
+                 cls.example.get("world"))
 
 
-def _make(cls: type[Module], raw: dict, inputs: dict, runs: np.ndarray, seed: int, name: str) -> Module:
+def example_world(spec: dict, runs: np.ndarray, seed: int):
+    """Build and reset the world of an ``example["world"]`` (``{"type": ..., params}``), for a sensor
+    module that reads the world's view (DESIGN §5)."""
+    from .module import resolve
+
+    wcls = resolve("world", spec["type"], [])
+    w = wcls("world", wcls.Params.model_validate({k: v for k, v in spec.items() if k != "type"}))
+    w.setup(BuildContext(len(runs), seed, runs, {}, w.dims({}), RunStreams(seed, runs, "world")))
+    w.reset(np.ones(len(runs), bool))
+    return w
+
+
+def _make(cls: type[Module], raw: dict, inputs: dict, runs: np.ndarray, seed: int, name: str,
+          world: dict | None = None) -> Module:
     params = cls.Params.model_validate(raw)
     mod = cls(name, params)
     in_shapes = {p: tuple(s) for p, s in inputs.items()}
@@ -92,7 +107,8 @@ def _make(cls: type[Module], raw: dict, inputs: dict, runs: np.ndarray, seed: in
             if isinstance(s, str):
                 dims[s] = d
     dims.update(mod.dims(in_shapes))
-    mod.setup(BuildContext(len(runs), seed, runs, in_shapes, dims, RunStreams(seed, runs, f"module:{name}")))
+    view = example_world(world, runs, seed).view() if world else None
+    mod.setup(BuildContext(len(runs), seed, runs, in_shapes, dims, RunStreams(seed, runs, f"module:{name}"), view))
     return mod
 
 

@@ -72,6 +72,7 @@ class BuildContext:
     in_shapes: dict[str, tuple]  # connected inputs only
     dims: dict[str, int]  # resolved shape symbols
     rng: Any  # RunStreams for this component
+    world: Any = None  # the world's read-only view (``World.view()``) for sensors; None if it has none
 
 
 @dataclass

@@ -64,10 +64,11 @@ class Simulation:
         self.world.setup(BuildContext(B, seed, self.runs, {}, self.world.dims({}),
                                       RunStreams(seed, self.runs, "world")))
         self.modules = {}
+        view = self.world.view() if hasattr(self.world, "view") else None  # what sensors may see (DESIGN §5)
         for name in graph.order:
             mod = scenario.module_classes[name](name, scenario.module_params[name])
             mod.setup(BuildContext(B, seed, self.runs, graph.in_shapes[name], graph.dims[name],
-                                   RunStreams(seed, self.runs, f"module:{name}")))
+                                   RunStreams(seed, self.runs, f"module:{name}"), view))
             self.modules[name] = mod
         self._rngs = {"world": self.world.rng, **{n: m.rng for n, m in self.modules.items()}}
         # only modules that override a hook are called for it

@@ -1,0 +1,217 @@
+"""Arbiters and reflex behaviours: how several behaviours share one body (thesis chapters 6 and 8).
+
+The thesis builds an animat from task-oriented behaviours, each a complete
+sensorimotor loop, combined at run time by an arbiter rather than merged into
+one controller (thesis ch. 1 and 8, "heterarchy"; FACTS.md ch. 6 and 8): local
+navigation sits under way-finding, and a learner sits on a reflex.
+
+- ``priority``: subsumption (Brooks 1986). Behaviour 1 is the highest; the first
+  active behaviour's command wins. A behaviour without an ``active_i`` input is
+  always active (a default at the bottom).
+- ``blend``: the commands weighted by each behaviour's confidence c_i ≥ 0,
+  Σ c_i cmd_i / Σ c_i (zeros when every confidence is 0).
+- ``escape``: the built-in reflex: on a bump, back off at ``reverse`` speed while
+  turning away from the side of the contact for ``duration`` ticks; otherwise
+  inactive, commanding straight ahead at ``cruise`` speed.
+- ``wander``: a random-steering controller (the baseline of chapter 6): forward
+  at ``cruise`` speed, turn rate drawn uniformly in ±``max_turn`` and held for
+  ``hold`` ticks; with ``ctx.deterministic`` its most likely command, straight ahead.
+"""
+
+from __future__ import annotations
+
+from typing import ClassVar
+
+import numpy as np
+from pydantic import Field
+
+from animat.module import In, Module, Out, Params, module
+
+SLOTS = 4  # behaviours an arbiter takes
+
+
+class NoArbiterParams(Params):
+    pass
+
+
+@module("priority")
+class Priority(Module):
+    """Subsumption: the command of the highest-priority active behaviour (1 is highest)."""
+
+    Params = NoArbiterParams
+    inputs: ClassVar = {
+        **{f"cmd_{i}": In(("d",), optional=i > 1, doc=f"command of behaviour {i}") for i in range(1, SLOTS + 1)},
+        **{f"active_{i}": In((), np.bool_, optional=True, doc=f"behaviour {i} wants control (default: always)")
+           for i in range(1, SLOTS + 1)},
+    }
+    outputs: ClassVar = {
+        "command": Out(("d",), doc="the winning command (zeros when none is active)"),
+        "winner": Out((), np.int64, doc="the behaviour in control (1-based; 0 for none)"),
+        "active": Out((), np.bool_, doc="some behaviour is active"),
+    }
+    example: ClassVar = {"params": {}, "inputs": {"cmd_1": (2,), "active_1": (), "cmd_2": (2,)}}
+
+    def check_inputs(self, connected):
+        return [f"active_{i}: connected without cmd_{i}" for i in range(1, SLOTS + 1)
+                if f"active_{i}" in connected and f"cmd_{i}" not in connected]
+
+    def build(self, ctx) -> None:
+        B = ctx.batch
+        self._slots = [i for i in range(1, SLOTS + 1) if f"cmd_{i}" in ctx.in_shapes]
+        self._win = np.zeros(B, np.int64)
+        self._taken = np.zeros(B, bool)
+        self._cmd = np.zeros((B, ctx.dims["d"]))
+
+    def step(self, x, ctx):
+        out, active = self.out, ctx.active
+        win, taken, cmd = self._win, self._taken, self._cmd
+        win[:] = 0
+        taken[:] = False
+        cmd[:] = 0.0
+        for i in self._slots:
+            a = x.get(f"active_{i}")
+            take = ~taken if a is None else a & ~taken
+            np.copyto(cmd, x[f"cmd_{i}"], where=take[:, None])
+            win[take] = i
+            taken |= take
+        np.copyto(out["command"], cmd, where=active[:, None])
+        np.copyto(out["winner"], win, where=active)
+        np.copyto(out["active"], taken, where=active)
+        return out
+
+
+@module("blend")
+class Blend(Module):
+    """Confidence-weighted mean of the commands: Σ c_i cmd_i / Σ c_i."""
+
+    Params = NoArbiterParams
+    inputs: ClassVar = {
+        **{f"cmd_{i}": In(("d",), optional=i > 1, doc=f"command of behaviour {i}") for i in range(1, SLOTS + 1)},
+        **{f"confidence_{i}": In((), optional=True, doc=f"confidence of behaviour {i} (≥ 0; default 1)")
+           for i in range(1, SLOTS + 1)},
+    }
+    outputs: ClassVar = {
+        "command": Out(("d",), doc="the blended command"),
+        "confidence": Out((), doc="the largest confidence"),
+    }
+    example: ClassVar = {"params": {}, "inputs": {"cmd_1": (2,), "confidence_1": (), "cmd_2": (2,)}}
+
+    def check_inputs(self, connected):
+        return [f"confidence_{i}: connected without cmd_{i}" for i in range(1, SLOTS + 1)
+                if f"confidence_{i}" in connected and f"cmd_{i}" not in connected]
+
+    def build(self, ctx) -> None:
+        B = ctx.batch
+        self._slots = [i for i in range(1, SLOTS + 1) if f"cmd_{i}" in ctx.in_shapes]
+        self._num = np.zeros((B, ctx.dims["d"]))
+        self._den, self._best = np.zeros(B), np.zeros(B)
+
+    def step(self, x, ctx):
+        out, active = self.out, ctx.active
+        num, den, best = self._num, self._den, self._best
+        num[:] = 0.0
+        den[:] = 0.0
+        best[:] = 0.0
+        for i in self._slots:
+            c = x.get(f"confidence_{i}")
+            c = np.ones(len(den)) if c is None else np.maximum(c, 0.0)
+            num += c[:, None] * x[f"cmd_{i}"]
+            den += c
+            np.maximum(best, c, out=best)
+        cmd = np.divide(num, den[:, None], out=np.zeros_like(num), where=den[:, None] > 0)
+        np.copyto(out["command"], cmd, where=active[:, None])
+        np.copyto(out["confidence"], best, where=active)
+        return out
+
+
+class EscapeParams(Params):
+    duration: int = Field(3, ge=1, description="ticks the reflex keeps control after a bump")
+    reverse: float = Field(-0.2, description="forward speed while escaping (m/s; negative backs off)")
+    turn: float = Field(1.5, ge=0.0, description="|turn rate| while escaping, away from the contact (rad/s)")
+    cruise: float = Field(0.5, description="forward speed commanded when inactive (m/s)")
+
+
+@module("escape")
+class Escape(Module):
+    """Back off and turn away on a bump (the reflex a learner sits on); else straight on at ``cruise``.
+
+    A bump on the left (``side`` > 0) turns right, on the right turns left; dead ahead (or without
+    ``side``) it turns left. A bump while escaping starts the count again."""
+
+    Params = EscapeParams
+    inputs: ClassVar = {
+        "bump": In((), np.bool_, doc="a collision in the last transition"),
+        "side": In((), optional=True, doc="+1 contact on the left, −1 right (bumper.side)"),
+    }
+    outputs: ClassVar = {
+        "command": Out((2,), doc="[v, ω]: escaping, or straight ahead at cruise"),
+        "active": Out((), np.bool_, doc="the reflex is escaping"),
+        "confidence": Out((), doc="1 while escaping, else 0"),
+    }
+    state: ClassVar = ("left", "direction")
+    example: ClassVar = {"params": {"duration": 2}, "inputs": {"bump": (), "side": ()}}
+
+    def build(self, ctx) -> None:
+        B = ctx.batch
+        self.left = np.zeros(B, np.int64)  # ticks of escape left
+        self.direction = np.ones(B)  # +1 turn left, −1 turn right
+
+    def reset(self, mask: np.ndarray) -> None:
+        self.left[mask] = 0
+        self.direction[mask] = 1.0
+
+    def step(self, x, ctx):
+        p, out, active = self.params, self.out, ctx.active
+        bump = x["bump"] & active
+        side = x.get("side")
+        if side is not None:
+            np.copyto(self.direction, np.where(side > 0, -1.0, 1.0), where=bump)
+        else:
+            self.direction[bump] = 1.0
+        self.left[bump] = p.duration
+        on = (self.left > 0) & active
+        cmd = np.where(on[:, None], np.stack([np.full(len(on), p.reverse), p.turn * self.direction], axis=1),
+                       np.array([p.cruise, 0.0]))
+        m = active[:, None]
+        np.copyto(out["command"], cmd, where=m)
+        np.copyto(out["active"], on, where=active)
+        np.copyto(out["confidence"], on.astype(float), where=active)
+        self.left -= on
+        return out
+
+
+class WanderParams(Params):
+    cruise: float = Field(0.5, description="forward speed (m/s)")
+    max_turn: float = Field(1.0, ge=0.0, description="turn rates are drawn uniformly in ±max_turn (rad/s)")
+    hold: int = Field(5, ge=1, description="ticks each drawn turn rate is held")
+
+
+@module("wander")
+class Wander(Module):
+    """Random steering: [cruise, ω] with ω ~ U(−max_turn, max_turn) redrawn every ``hold`` ticks."""
+
+    Params = WanderParams
+    outputs: ClassVar = {"command": Out((2,), doc="[v, ω]")}
+    state: ClassVar = ("omega", "age")
+    example: ClassVar = {"params": {"hold": 2}, "inputs": {}}
+
+    def build(self, ctx) -> None:
+        B = ctx.batch
+        self.omega = np.zeros(B)
+        self.age = np.zeros(B, np.int64)
+
+    def reset(self, mask: np.ndarray) -> None:
+        self.age[mask] = 0
+
+    def step(self, x, ctx):
+        p, out, active = self.params, self.out, ctx.active
+        if ctx.deterministic:
+            self.omega[active] = 0.0
+        else:
+            fresh = active & (self.age % p.hold == 0)
+            u = self.rng.uniform(1, mask=fresh)[:, 0]
+            np.copyto(self.omega, p.max_turn * (2.0 * u - 1.0), where=fresh)
+            self.age += active
+        np.copyto(out["command"], np.stack([np.full(len(active), p.cruise), self.omega], axis=1),
+                  where=active[:, None])
+        return out
