@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import TYPE_CHECKING, Any, get_args, get_origin
 
 from pydantic import BaseModel, ValidationError
@@ -199,8 +200,14 @@ def _component_problems(doc: Document) -> list[Problem]:
 
 
 def _params(cls, raw: dict, doc: Document, path: tuple, problems: list, only: set | None = None):
+    """Validate a component's params; a param that names a file reads it relative to the scenario's
+    directory (the validation context ``{"base": dir}``), and problems inside such a file (a
+    ScenarioError raised by its validator) are reported at that file's own lines."""
     try:
-        return cls.Params.model_validate(raw)
+        return cls.Params.model_validate(raw, context={"base": str(Path(doc.file).parent)})
+    except ScenarioError as exc:
+        problems.extend(exc.problems)
+        return None
     except ValidationError as exc:
         found = pydantic_problems(exc, doc, path, cls.Params)
         if only is not None:  # a phase override: report only the keys it set

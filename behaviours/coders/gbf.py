@@ -28,6 +28,12 @@ Learning (``learning``), each an exact gradient step on the parameters stored:
                          the thesis's rule is in the missing appendix B). ``receptive_field:
                          diagonal`` restricts A to a diagonal (the "variance only" variant).
 
+``init: {rules: FILE}`` starts the net from fuzzy if-then rules, one unit per rule
+(thesis 4.3, "Relationship to fuzzy inference systems"): centres at the terms' means,
+H_i = diag(1/width²), scale logits ln weight_i − ln|A_i|, so that φ is the rules'
+normalised firing strength (see :mod:`animat.behaviours.fuzzy.seed`); a seeded net uses
+its scales in the forward pass whether or not ``scales`` learns them.
+
 d_i = x − c_i and S_i = H_i⁻¹. ``node_generation`` (eqs. 4.2.3–4.2.4) adds a unit at x,
 up to ``units``, whenever |x − x̂| > threshold. ``spring`` (ours: appendix B is missing)
 adds Δc_i = α κ Σ_j (c_i − c_j) exp(−|c_i − c_j|²/(2 r²)), pushing units apart.
@@ -53,6 +59,7 @@ from typing import ClassVar, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
+from animat.behaviours.fuzzy.seed import RulesPath, gbf_parameters, gbf_problems, rule_base
 from animat.dsl.schedules import Rate, Schedule
 from animat.module import In, Module, Out, Params, module
 
@@ -64,6 +71,8 @@ class GBFInit(BaseModel):
     centre: list[float] | float = Field(0.5, description="where the units start (one value, or per dimension)")
     spread: float = Field(0.01, ge=0.0, description="units start uniformly within ±spread of the centre")
     width: float = Field(0.1, gt=0.0, description="initial receptive-field width (H = I / width²)")
+    rules: RulesPath | None = Field(None, description="start from a fuzzy rule file instead, one unit per rule "
+                                    "(docs/fuzzy-rules.md; centre, spread and width are then not used)")
 
 
 class NodeGeneration(BaseModel):
@@ -138,6 +147,10 @@ class GBF(Module):
             out.append(f"init.centre: {N} numbers expected")
         if p.learning == "reinforcement" and p.node_generation is not None:
             out.append("node_generation works with the unsupervised rules only")
+        if p.init.rules is not None:
+            out += gbf_problems(p.init.rules, M, N)
+            out += [f"{k}: not used with init.rules (the rules give every unit)" for k in
+                    ("centres", "widths", "node_generation") if getattr(p, k) is not None]
         return out
 
     def check_inputs(self, connected: set[str]) -> list[str]:
@@ -155,7 +168,11 @@ class GBF(Module):
             p.learning == "reinforcement" and p.receptive_field == "diagonal")
         self.fixed_shape = p.learning in ("none", "competitive")
         self.c = np.zeros((B, M, N))
-        if p.centres is not None:
+        self.seeded = p.init.rules is not None  # seeded scales are used even when not learned
+        if self.seeded:
+            seed = gbf_parameters(rule_base(p.init.rules))
+            self.c[:] = seed["centres"]
+        elif p.centres is not None:
             self.c[:] = np.array(p.centres, float)
         else:
             centre = np.broadcast_to(np.asarray(p.init.centre, float), (N,))
@@ -165,6 +182,9 @@ class GBF(Module):
         self.A = np.zeros((B, M, N, N))
         self.A[:, :, np.arange(N), np.arange(N)] = 1.0 / widths
         self.logit = np.zeros((B, M))
+        if self.seeded:
+            self.A[:] = seed["A"]
+            self.logit[:] = seed["logit"]
         self.alive_ = np.ones((B, M), bool)
         if p.node_generation is not None:
             self.alive_[:, p.node_generation.start:] = False
@@ -204,7 +224,7 @@ class GBF(Module):
         return {"d": d, "Ad": Ad, "hd": hd, "logg": logg, "phi": phi, "g": np.exp(logg)}
 
     def _log_scales(self) -> np.ndarray:
-        if not self.params.scales:
+        if not (self.params.scales or self.seeded):
             return np.zeros_like(self.logit)
         a = np.where(self.alive_, self.logit, -np.inf)
         a = a - a.max(axis=1, keepdims=True)
@@ -348,6 +368,6 @@ class GBF(Module):
         out = self.out
         out["centres"][:] = self.c
         np.einsum("bmki,bmkj->bmij", self.A, self.A, out=out["info"])
-        out["scales"][:] = np.exp(self._log_scales()) if self.params.scales else np.where(
+        out["scales"][:] = np.exp(self._log_scales()) if self.params.scales or self.seeded else np.where(
             self.alive_, 1.0 / np.maximum(self.alive_.sum(axis=1, keepdims=True), 1), 0.0)
         out["alive"][:] = self.alive_

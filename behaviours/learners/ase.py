@@ -73,6 +73,7 @@ from typing import ClassVar, Literal
 import numpy as np
 from pydantic import Field
 
+from animat.behaviours.fuzzy.seed import RuleInit, consequent_problems, consequent_weights
 from animat.dsl.schedules import Rate, Schedule
 from animat.module import In, Module, Out, Params, module
 
@@ -88,6 +89,8 @@ class ASEParams(Params):
         "learn_then_act", description="learn_then_act: the action uses the weights that already hold the "
         "error of this tick (pole.c); act_then_learn: the 1983 equations as printed")
     initial: float = Field(0.0, description="initial weight of every feature")
+    init: RuleInit = Field(default_factory=RuleInit, description="start the weights from a fuzzy rule file's "
+                           "consequents, {rules: FILE, output: NAME} (docs/fuzzy-rules.md); replaces initial")
 
 
 @module("ase")
@@ -113,6 +116,8 @@ class ASE(Module):
         B, n = ctx.batch, ctx.dims["n"]
         self.w = self.out["weights"]  # the output port is the weight array itself
         self.w[:] = self.params.initial
+        if self.params.init.rules is not None:  # w·x starts as the rules' Sugeno output (thesis 4.3)
+            self.w[:] = consequent_weights(self.params.init)[0]
         self.trace = np.zeros((B, n))
         self.has_prev = np.zeros(B, bool)
         self._lr: Schedule = self.params.lr
@@ -120,9 +125,10 @@ class ASE(Module):
 
     def check(self, dims):
         p = self.params
+        out = consequent_problems(p.init, dims["n"])
         if p.variant == "logistic" and "noise" in p.model_fields_set:
-            return ["noise: not used by variant: logistic (its noise is the logistic draw)"]
-        return []
+            out.append("noise: not used by variant: logistic (its noise is the logistic draw)")
+        return out
 
     def reset(self, mask: np.ndarray) -> None:
         self.trace[mask] = 0.0

@@ -24,6 +24,7 @@ from typing import ClassVar
 import numpy as np
 from pydantic import Field
 
+from animat.behaviours.fuzzy.seed import RuleInit, consequent_problems, consequent_weights
 from animat.dsl.schedules import Rate, Schedule
 from animat.module import In, Module, Out, Params, module
 
@@ -32,6 +33,9 @@ class BernoulliActorParams(Params):
     lr: Rate = Field(0.1, description="learning rate α (may be a schedule)")
     trace: float = Field(0.0, ge=0.0, le=1.0, description="eligibility trace decay λ")
     initial: float = Field(0.0, description="initial weight of every feature")
+    init: RuleInit = Field(default_factory=RuleInit, description="start the weights from a fuzzy rule file's "
+                           "consequents, {rules: FILE, output: NAME} (docs/fuzzy-rules.md), logits of "
+                           "P(y = 1); replaces initial")
 
 
 @module("bernoulli_actor")
@@ -56,9 +60,14 @@ class BernoulliActor(Module):
         B, n = ctx.batch, ctx.dims["n"]
         self.w = self.out["weights"]
         self.w[:] = self.params.initial
+        if self.params.init.rules is not None:  # s = w·φ starts as the rules' Sugeno output (thesis 4.3)
+            self.w[:] = consequent_weights(self.params.init)[0]
         self.trace = np.zeros((B, n))
         self.has_prev = np.zeros(B, bool)
         self._lr: Schedule = self.params.lr
+
+    def check(self, dims):
+        return consequent_problems(self.params.init, dims["n"])
 
     def reset(self, mask: np.ndarray) -> None:
         self.trace[mask] = 0.0

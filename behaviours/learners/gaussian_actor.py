@@ -67,6 +67,7 @@ from typing import ClassVar
 import numpy as np
 from pydantic import Field, model_validator
 
+from animat.behaviours.fuzzy.seed import RuleInit, consequent_problems, consequent_weights
 from animat.dsl.schedules import Rate, Schedule
 from animat.module import In, Module, Out, Params, StepContext, module
 
@@ -93,6 +94,9 @@ class GaussianActorParams(Params):
     initial_mean: float = Field(0.0, description="initial weight of every feature in the mean")
     trace: float = Field(0.0, ge=0.0, le=1.0, description="eligibility trace decay λ")
     bias: float = Field(0.0, ge=0.0, description="Williams' permanent negative bias b: the error used is e − b")
+    init: RuleInit = Field(default_factory=RuleInit, description="start the mean weights W from a fuzzy rule file's "
+                           "consequents, {rules: FILE, output: [one NAME per action]} (docs/fuzzy-rules.md); "
+                           "replaces initial_mean")
 
 
 @module("gaussian_actor")
@@ -118,10 +122,15 @@ class GaussianActor(Module):
     def dims(self, in_shapes):
         return {"actions": self.params.actions}
 
+    def check(self, dims):
+        return consequent_problems(self.params.init, dims["n"], self.params.actions)
+
     def build(self, ctx) -> None:
         B, n, A = ctx.batch, ctx.dims["n"], self.params.actions
         p = self.params
         self.w = np.full((B, A, n), p.initial_mean)  # mean weights W
+        if p.init.rules is not None:  # μ = Wφ starts as the rules' Sugeno output (thesis 4.3)
+            self.w[:] = consequent_weights(p.init, A)
         self.s = np.full((B, A, n), p.sigma.init)  # standard-deviation weights S
         self.trace_mu = np.zeros((B, A, n))  # ē_μ
         self.trace_sigma = np.zeros((B, A, n))  # ē_σ

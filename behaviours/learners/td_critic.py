@@ -35,6 +35,7 @@ from typing import ClassVar, Literal
 import numpy as np
 from pydantic import Field
 
+from animat.behaviours.fuzzy.seed import RuleInit, consequent_problems, consequent_weights
 from animat.dsl.schedules import Rate, Schedule
 from animat.module import In, Module, Out, Params, module
 
@@ -53,6 +54,8 @@ class TDCriticParams(Params):
         "accumulating", description="accumulating: ē = φ + γλ ē (Sutton 1988); exponential: ē = λ ē + (1 − λ) φ, "
         "the ACE of Barto, Sutton & Anderson 1983")
     set_size: int = Field(10, ge=1, description="trials per set when update: set")
+    init: RuleInit = Field(default_factory=RuleInit, description="start the weights from a fuzzy rule file's "
+                           "consequents, {rules: FILE, output: NAME} (docs/fuzzy-rules.md); replaces initial_value")
 
 
 @module("td_critic")
@@ -82,6 +85,8 @@ class TDCritic(Module):
         self.w[:] = p.initial_value
         for i, v in p.initial_values.items():
             self.w[:, i] = v
+        if p.init.rules is not None:  # V(x) starts as the rules' Sugeno output (thesis 4.3)
+            self.w[:] = consequent_weights(p.init)[0]
         self.trace = np.zeros((B, n))
         self.pending = np.zeros((B, n))
         self.prev_value = np.zeros(B)
@@ -99,7 +104,7 @@ class TDCritic(Module):
     def check(self, dims):
         n = dims["n"]
         return [f"initial_values: feature {i} is outside 0..{n - 1}" for i in self.params.initial_values
-                if not 0 <= i < n]
+                if not 0 <= i < n] + consequent_problems(self.params.init, n)
 
     def reset(self, mask: np.ndarray) -> None:
         self.trace[mask] = 0.0
