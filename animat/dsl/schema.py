@@ -210,7 +210,8 @@ class FigureSpec(Strict):
     ylim: list[float] | None = Field(None, min_length=2, max_length=2, description="[low, high] of the y axis")
     log: bool = Field(False, description="learning_curve: a logarithmic y axis")
     input: str | None = Field(None, description="response_map: the port the grid replaces (world.state, a module's)")
-    dims: list[int] = Field(default_factory=list, description="response_map: the two components of input swept")
+    dims: list[int] = Field(default_factory=list, description="response_map: the two components of input swept; "
+                            "receptive_fields: the two input dimensions to project on (default [0, 1])")
     ranges: list[list[float]] = Field(default_factory=list, description="response_map: [low, high] of each")
     fixed: list[float] = Field(default_factory=list, description="response_map: the other components (default 0)")
     grid: int = Field(41, ge=2, le=201, description="response_map: points along each axis")

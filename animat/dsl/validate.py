@@ -311,6 +311,12 @@ def _check_refs(spec: ScenarioSpec, graph: Graph, world_cls, doc: Document, axes
                 problems.append(doc.problem(path, f"'{key}' is not a sweep axis{suggest(key, axes)}"))
         named = [(k, getattr(f, k)) for k in ("policy", "values", "centres", "info", "weights", "points", "output")
                  if not (f.kind == "response_map" and k == "output")]
+        if f.kind == "receptive_fields" and f.dims and f.centres:
+            shape = port(f.centres, path + ("centres",))
+            if shape is not None and (len(f.dims) != 2 or len(shape) != 2 or any(not 0 <= d < shape[-1]
+                                                                                for d in f.dims)):
+                problems.append(doc.problem(path + ("dims",), f"two of the {shape[-1]} input dimensions of "
+                                            f"'{f.centres}' expected"))
         if f.kind == "response_map":  # live ports of the rebuilt agent, not recordings
             shape = port(f.input, path + ("input",)) if f.input else None
             if shape is not None and (len(shape) != 1 or any(not 0 <= d < shape[0] for d in f.dims)):

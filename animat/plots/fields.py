@@ -28,6 +28,14 @@ def _phase(scenario, f) -> int | None:
     return names.index(f.phase) if f.phase else None
 
 
+def _project(centre: np.ndarray, info: np.ndarray, dims: list[int]) -> tuple[np.ndarray, np.ndarray]:
+    """A unit's centre and information matrix marginalised onto two input dimensions."""
+    if len(centre) == 2 and dims == [0, 1]:
+        return centre, info
+    cov = np.linalg.inv(info)[np.ix_(dims, dims)]
+    return centre[dims], np.linalg.inv(cov)
+
+
 def _ellipse(ax, centre, info, color, alpha=0.35) -> None:
     from matplotlib.patches import Ellipse
 
@@ -41,8 +49,12 @@ def _ellipse(ax, centre, info, color, alpha=0.35) -> None:
 
 def receptive_fields(scenario, probes: dict, f, path: Path) -> None:
     """One panel per chosen trial (and row per sweep cell): each unit's 1-sd ellipse, shaded by its
-    output probability σ(w_i) when ``weights`` is given, over the recorded input points."""
+    output probability σ(w_i) when ``weights`` is given, over the recorded input points. With more
+    than two inputs, ``dims`` picks the plane: a unit's field there is its marginal (the 2×2 block
+    of H⁻¹), i.e. the shadow of the Gaussian, not a slice through it."""
     import matplotlib.pyplot as plt
+
+    dims = list(f.dims) if f.dims else [0, 1]
 
     phase = _phase(scenario, f)
     prefixes = _prefixes(scenario)
@@ -59,23 +71,33 @@ def receptive_fields(scenario, probes: dict, f, path: Path) -> None:
             ax = axes[r][k]
             if pts is not None and len(pts["value"]):
                 shown = pts["value"][pts["trial"] <= trial][-3000:]
-                ax.scatter(shown[:, 0], shown[:, 1], s=2, c="0.6", lw=0)
+                ax.scatter(shown[:, dims[0]], shown[:, dims[1]], s=2, c="0.6", lw=0)
             if cen is not None and len(cen["trial"]):
                 i = int(np.searchsorted(cen["trial"], trial, side="right")) - 1
                 i = max(i, 0)
+                span = []
                 for m in range(cen["value"].shape[1]):
                     p = 1 / (1 + np.exp(-wts["value"][i][m])) if wts is not None else 0.5
-                    _ellipse(ax, cen["value"][i][m], inf["value"][i][m], cmap(p))
+                    c, info = _project(cen["value"][i][m], inf["value"][i][m], dims)
+                    _ellipse(ax, c, info, cmap(p))
+                    span.append((c, np.sqrt(np.diag(np.linalg.inv(info)))))
                     if wts is not None:
-                        ax.text(*cen["value"][i][m], f"{p:.2f}", fontsize=7, ha="center", va="center")
+                        ax.text(*c, f"{p:.2f}", fontsize=7, ha="center", va="center")
                 ax.set_title(f"trial {int(cen['trial'][i]) + 1}"
                              + (" — " + ", ".join(f"{a.split('.')[-1]}={v}" for a, v in params.items())
                                 if params else ""), fontsize=8)
             lo, hi = scenario.world_params.model_dump().get("low"), scenario.world_params.model_dump().get("high")
             if lo and hi:
-                ax.set_xlim(lo[0], hi[0])
-                ax.set_ylim(lo[1], hi[1])
-            ax.set_aspect("equal")
+                ax.set_xlim(lo[dims[0]], hi[dims[0]])
+                ax.set_ylim(lo[dims[1]], hi[dims[1]])
+                ax.set_aspect("equal")
+            elif cen is not None and len(cen["trial"]):  # no input box: frame the fields (±2 sd)
+                c, sd = np.array([a for a, _ in span]), np.array([b for _, b in span])
+                ax.set_xlim((c[:, 0] - 2 * sd[:, 0]).min(), (c[:, 0] + 2 * sd[:, 0]).max())
+                ax.set_ylim((c[:, 1] - 2 * sd[:, 1]).min(), (c[:, 1] + 2 * sd[:, 1]).max())
+            if f.labels:
+                ax.set_xlabel(f.labels[0])
+                ax.set_ylabel(f.labels[1])
     fig.suptitle(f.title or f"{scenario.name}: receptive fields (run {f.run})")
     _save(fig, path)
 
