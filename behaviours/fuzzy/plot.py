@@ -9,6 +9,7 @@ panel's title). Headless (matplotlib's Agg backend).
 
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -70,7 +71,7 @@ def plot_rules(rules: RuleBase, path: str | Path, outputs: list[str] | None = No
                 ax.plot(ca, cb, "w+", markersize=8)
     for k in range(len(outputs), cols):
         axes[1][k].axis("off")
-    fig.suptitle(rules.about or Path(rules.file).name, fontsize=10)
+    fig.suptitle(textwrap.fill(rules.about or Path(rules.file).name, 50 * cols), fontsize=9)
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
