@@ -32,3 +32,32 @@ def test_full_boxes_reproduction(tmp_path):
                            progress=False, figures=True)
     assert outcome.status == "complete"
     assert all(e["pass"] for e in outcome.summary["expect"]), outcome.summary["expect"]
+
+
+def test_gbf_actor_critic_balances_in_a_short_run():
+    # 3 runs, a 2,000-step criterion; measured: balanced after 10, 8 and 16 trials
+    scenario = load_scenario(str(SCENARIOS / "ch5_pole_gbf.yaml"), quick=True)
+    sim = Simulation(scenario, np.arange(3))
+    assert sim.run()
+    t = sim.recorder.table()
+    for r in range(3):
+        steps = t["trial_steps"][t["run"] == r]
+        assert steps[-1] == 2000 and len(steps) <= 25, (r, len(steps))
+
+
+def _full(tmp_path, name):
+    path = SCENARIOS / name
+    scenario = load_scenario(str(path))
+    out = new_run_dir(scenario, tmp_path)
+    outcome = run_scenario(scenario, {"file": str(path), "text": path.read_text()}, out, workers=1,
+                           progress=False, figures=True)
+    assert outcome.status == "complete"
+    assert all(e["pass"] for e in outcome.summary["expect"]), outcome.summary["expect"]
+    return out
+
+
+@pytest.mark.slow
+def test_full_gbf_reproduction(tmp_path):
+    out = _full(tmp_path, "ch5_pole_gbf.yaml")
+    figs = {p.name for p in (out / "figures").iterdir()}
+    assert {"balance-time.png", "actor-fields-theta.png", "actor-fields-x.png", "learned-force.png"} <= figs

@@ -209,6 +209,9 @@ class FigureSpec(Strict):
     file: str | None = None
     ylim: list[float] | None = Field(None, min_length=2, max_length=2, description="[low, high] of the y axis")
     log: bool = Field(False, description="learning_curve: a logarithmic y axis")
+    shade: Literal["sigmoid", "signed"] = Field(
+        "sigmoid", description="receptive_fields: colour each unit by σ(w) (a logistic output), or by w/max|w| "
+        "(weights of any scale, e.g. an ASE's), labelled with w")
     input: str | None = Field(None, description="response_map: the port the grid replaces (world.state, a module's)")
     dims: list[int] = Field(default_factory=list, description="response_map: the two components of input swept; "
                             "receptive_fields: the two input dimensions to project on (default [0, 1])")

@@ -76,13 +76,21 @@ def receptive_fields(scenario, probes: dict, f, path: Path) -> None:
                 i = int(np.searchsorted(cen["trial"], trial, side="right")) - 1
                 i = max(i, 0)
                 span = []
+                w_all = wts["value"][i] if wts is not None else None
+                if w_all is None:
+                    ps = np.full(cen["value"].shape[1], 0.5)
+                elif f.shade == "signed":  # 0.5 ± w/(2 max|w|): weights of any scale, e.g. an ASE's
+                    ps = 0.5 + 0.5 * w_all / (float(np.abs(w_all).max()) or 1.0)
+                else:  # σ(w) in its tanh form, which cannot overflow
+                    ps = 0.5 * (1.0 + np.tanh(0.5 * w_all))
                 for m in range(cen["value"].shape[1]):
-                    p = 1 / (1 + np.exp(-wts["value"][i][m])) if wts is not None else 0.5
+                    p = ps[m]
                     c, info = _project(cen["value"][i][m], inf["value"][i][m], dims)
                     _ellipse(ax, c, info, cmap(p))
                     span.append((c, np.sqrt(np.diag(np.linalg.inv(info)))))
-                    if wts is not None:
-                        ax.text(*c, f"{p:.2f}", fontsize=7, ha="center", va="center")
+                    if w_all is not None:
+                        ax.text(*c, f"{p:.2f}" if f.shade == "sigmoid" else f"{w_all[m]:.3g}", fontsize=7,
+                                ha="center", va="center")
                 ax.set_title(f"trial {int(cen['trial'][i]) + 1}"
                              + (" — " + ", ".join(f"{a.split('.')[-1]}={v}" for a, v in params.items())
                                 if params else ""), fontsize=8)

@@ -2,9 +2,10 @@
 (θ, θ̇), the learned steering over two range readings — drawn from the final checkpoint.
 
 The run's last state is loaded into a fresh :class:`~animat.scheduler.Simulation` of G = grid²
-copies of one run, the world's flags (``done``, events) cleared and its reward 0; the chosen input port (a world output or a module output) is overwritten with
-the grid points, every module downstream of it steps once with learning off and no exploration
-noise (``deterministic``), and the chosen output port is read. Nothing is written back to the run.
+copies of one run, the world's flags (``done``, events) cleared and its reward 0. The chosen input
+port (a world output or a module output) is overwritten with the grid points, every module
+downstream of it steps once with learning off and no exploration noise (``deterministic``), and
+the chosen output port is read. Nothing is written back to the run.
 """
 
 from __future__ import annotations
