@@ -9,6 +9,9 @@ from .dsl import ScenarioError, load_scenario
 from .runs import new_run_dir, run_scenario
 
 CHAPTER = re.compile(r"^ch(\d+)_")
+# learners of one task drawn on one plot after a chapter is reproduced: (figure, metric, log, files)
+COMPARE = {5: ("ch5-learners.png", "trial_steps", True, ("ch5_pole_boxes.yaml", "ch5_pole_gbf.yaml",
+                                                        "ch5_pole_mlp.yaml"))}
 
 
 def thesis_files(folder: Path, chapter: int | None = None) -> list[Path]:
@@ -46,6 +49,7 @@ def reproduce_table(folder: Path, chapter: int | None, quick: bool, out: Path, w
     for col in ("ch", "scenario", "claim (thesis / paper)", "rule", "ours", "verdict"):
         table.add_column(col, overflow="fold")
     failed = 0
+    done: dict[str, Path] = {}
     for path in files:
         try:
             scenario = load_scenario(str(path), quick=quick)
@@ -68,5 +72,24 @@ def reproduce_table(folder: Path, chapter: int | None, quick: bool, out: Path, w
             table.add_row(CHAPTER.match(path.name).group(1), scenario.name, e.get("thesis", ""), rule,
                           _observed(e), "[green]pass[/green]" if ok else "[red]FAIL[/red]")
         console.print(f"  {outcome.path}  ({outcome.elapsed:.1f} s)")
+        done[path.name] = outcome.path
     console.print(table)
+    for figure in _comparisons(done, Path(out)):
+        console.print(f"learners side by side: {figure}")
     return 1 if failed else 0
+
+
+def _comparisons(done: dict[str, Path], out: Path) -> list[Path]:
+    """Draw each chapter's COMPARE figure whose scenarios all ran now."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from .plots.curves import compare_curves, read_metrics_csv
+
+    drawn = []
+    for _chapter, (name, metric, log, names) in sorted(COMPARE.items()):
+        if all(n in done for n in names):
+            series = [(n.removesuffix(".yaml"), read_metrics_csv(done[n])) for n in names]
+            compare_curves(series, metric, out / name, log=log)
+            drawn.append(out / name)
+    return drawn
