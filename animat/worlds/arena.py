@@ -18,8 +18,9 @@ Description
 
     One tick is ``dt`` seconds, integrated in ``substeps`` equal pymunk steps.
     On a contact, ``on_collision: stop`` ends the motion of the tick: the robot is
-    put back at its pose at the start of the tick, moved ``backoff`` metres
-    against its direction of travel (when that place is free) and stopped;
+    put back where it was at the start of the tick (keeping the heading it turned
+    to, when that is free), moved ``backoff`` metres against its direction of
+    travel (when that place is free) and stopped;
     ``on_collision: end`` ends the trial (``done``).
 
 Commands
@@ -224,14 +225,14 @@ class ArenaParams(Params):
     layout: Layout | None = Field(None, description="random obstacles added to the fixed ones")
     landmarks: list[Landmark] = Field(default_factory=list, description="named points with an identity")
     goals: list[Goal] = Field(default_factory=list, description="goal regions")
-    robot: Robot = Field(default_factory=Robot)
-    start: Start = Field(default_factory=Start)
-    drive: Drive = Field(default_factory=Drive)
+    robot: Robot = Field(default_factory=Robot, description="the robot's body: circle or polygon, radius, mass")
+    start: Start = Field(default_factory=Start, description="a fixed start pose, or a region to draw one in")
+    drive: Drive = Field(default_factory=Drive, description="unicycle or differential, with its limits")
     dt: float = Field(0.1, gt=0.0, description="seconds per tick")
     substeps: int = Field(4, ge=1, description="pymunk steps per tick")
     on_collision: Literal["stop", "end"] = Field("stop", description="stop (and back off), or end the trial")
     backoff: float = Field(0.05, ge=0.0, description="on_collision stop: metres moved back")
-    rewards: ArenaRewards = Field(default_factory=ArenaRewards)
+    rewards: ArenaRewards = Field(default_factory=ArenaRewards, description="the reward terms' coefficients")
     min_distance: float = Field(0.5, gt=0.0, description="collisions_per_m divides by at least this (m)")
     limit: int | None = Field(None, ge=1, description="transitions per trial before truncation")
 
@@ -670,11 +671,16 @@ class Arena(World):
         self._account(mask)
 
     def _back_off(self, b: int, v: float) -> None:
-        """Put row ``b``'s robot back at its pose at the start of the tick, then ``backoff``
-        metres against its direction of travel when that place is free."""
-        r, x, y, a = self.rows[b], *self._prev[b]
+        """Put row ``b``'s robot back where it was at the start of the tick, keeping the heading it
+        had turned to when that is free (a turn on the spot is never undone: undoing it would trap
+        a robot whose every move from a corner collides), then ``backoff`` metres against its
+        direction of travel when that place is free."""
+        r, x, y, a0 = self.rows[b], *self._prev[b]
         body = r.body
-        body.position, body.angle = (x, y), a
+        a = body.angle
+        body.position = (x, y)
+        if a != a0 and not self._free(b, 0.0):
+            body.angle = a = a0
         back = self.params.backoff
         if back > 0.0 and v != 0.0:
             sgn = 1.0 if v > 0.0 else -1.0

@@ -216,3 +216,18 @@ def test_the_view_is_read_only():
     with pytest.raises(ValueError):
         v.pose[0, 0] = 1.0
     assert v.raycast(0, 2.0, 3.0, 7.0, 3.0) == pytest.approx(3.5 / 5.0)
+
+
+def test_a_robot_pinned_in_a_corner_can_still_turn_out_of_it():
+    # 3 cm from the right wall's face, 2 mm from the bottom one, heading 21° into the corner: every move
+    # collides, and the turn of each tick must survive being put back, or the robot is trapped for good
+    spec = {"type": "arena", "size": [5.0, 5.0], "robot": {"radius": 0.15},
+            "start": {"pose": [4.77, 0.202, 21.0]}, "substeps": 2, "drive": {"max_speed": 0.5}}
+    w = world(spec)
+    hits, away = [], []
+    for _ in range(40):
+        drive(w, [0.4, 1.4], 1)
+        hits.append(bool(w.out["collision"][0]))
+        away.append(math.hypot(w.out["pose"][0, 0] - 4.77, w.out["pose"][0, 1] - 0.202))
+    assert hits[0] and not all(hits[-10:])
+    assert max(away) > 0.2
