@@ -69,10 +69,15 @@ metrics:
   - {name: trials_to_500, column: trial_steps, summary: trials_to, criterion: 500}
   - {name: steps_to_500, column: trial_steps, summary: steps_to, criterion: 500}
   - {name: balanced, column: trial_steps, summary: max}
-expect: []
+expect:   # measured on seed 1993 (10 runs): a 500-step episode in every run after 4–11 episodes (median 7),
+          # 589–1,867 environment steps (median 754); 20 full episodes in a row by episode 33–121
+  - {metric: balanced, rule: "min >= 500",
+     thesis: "the chapter-5 GBF actor/critic, unchanged, balances Gymnasium's CartPole-v1 in every seed"}
+  - {metric: trials_to_500, rule: "median <= 15"}
+  - {metric: steps_to_500, rule: "max <= 5000"}
 figures:
   - {kind: learning_curve, metric: trial_steps, file: episode-length.png,
      title: "GBF actor/critic on CartPole-v1: episode length (mean ± sd over runs)"}
-quick:
-  runs: 3
-  schedule.trials: 60
+quick:                            # for the tests
+  runs: 2
+  schedule.trials: 15

@@ -61,3 +61,21 @@ def test_full_gbf_reproduction(tmp_path):
     out = _full(tmp_path, "ch5_pole_gbf.yaml")
     figs = {p.name for p in (out / "figures").iterdir()}
     assert {"balance-time.png", "actor-fields-theta.png", "actor-fields-x.png", "learned-force.png"} <= figs
+
+
+def test_gbf_agent_on_gymnasium_cartpole_in_a_short_run():
+    pytest.importorskip("gymnasium")
+    # 2 runs, 15 episodes; measured: the first 500-step episode is the 7th and the 6th
+    scenario = load_scenario(str(SCENARIOS / "ch5_pole_gym.yaml"), quick=True)
+    sim = Simulation(scenario, np.arange(2))
+    assert sim.run()
+    t = sim.recorder.table()
+    for r in range(2):
+        steps = t["trial_steps"][t["run"] == r]
+        assert steps.max() == 500 and np.argmax(steps == 500) < 10, steps
+
+
+@pytest.mark.slow
+def test_full_gym_reproduction(tmp_path):
+    pytest.importorskip("gymnasium")
+    _full(tmp_path, "ch5_pole_gym.yaml")
