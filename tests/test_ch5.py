@@ -79,3 +79,21 @@ def test_gbf_agent_on_gymnasium_cartpole_in_a_short_run():
 def test_full_gym_reproduction(tmp_path):
     pytest.importorskip("gymnasium")
     _full(tmp_path, "ch5_pole_gym.yaml")
+
+
+def test_two_layer_networks_learn_in_a_short_run():
+    # runs 1 and 3 of the full scenario (both balance 100,000 steps there); measured: a 2,000-step
+    # trial after 227 and 277 trials, from 10–16 steps over the first ten
+    scenario = load_scenario(str(SCENARIOS / "ch5_pole_mlp.yaml"), quick=True)
+    sim = Simulation(scenario, np.array([1, 3]))
+    assert sim.run()
+    t = sim.recorder.table()
+    for r in (1, 3):
+        steps = t["trial_steps"][t["run"] == r]
+        assert steps[-1] == 2000 and len(steps) <= 300, (r, len(steps))
+        assert steps[:10].mean() < 20
+
+
+@pytest.mark.slow
+def test_full_mlp_reproduction(tmp_path):
+    _full(tmp_path, "ch5_pole_mlp.yaml")
