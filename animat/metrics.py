@@ -208,11 +208,14 @@ def per_run(table: dict[str, np.ndarray], scenario, runs: int) -> dict[str, np.n
             keep &= table["trial"] < m.first
         vals = np.full(runs, np.nan)
         for r in range(runs):
-            v = col[keep & (table["run"] == r)]
+            mine = keep & (table["run"] == r)
+            if m.last is not None and mine.any():
+                mine &= table["trial"] > table["trial"][mine].max() - m.last
+            v = col[mine]
             if how == "count":
                 vals[r] = len(v)
             elif how in ("trials_to", "steps_to"):
-                vals[r] = _until(v, table["trial_steps"][keep & (table["run"] == r)], m.criterion, how)
+                vals[r] = _until(v, table["trial_steps"][mine], m.criterion, how)
             elif len(v):
                 vals[r] = reduce[how](v)
         out[c.name] = vals

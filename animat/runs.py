@@ -38,7 +38,7 @@ import yaml
 
 from .dsl.loader import Document
 from .dsl.validate import Scenario, validate
-from .metrics import check, merge_tables, per_run, stats
+from .metrics import _eq, check, merge_tables, per_run, stats
 
 # ----------------------------------------------------------------------------- atomic files
 
@@ -228,13 +228,16 @@ def summarise(scenario: Scenario, merged: dict[int, dict], status: str) -> dict:
         summary["expect"] = [check(e, v[e.metric], versus=v.get(e.versus_metric)) if e.metric in v else _missing(e)
                              for e in spec.expect]
         return summary
-    per_cell = [e for e in spec.expect if not (e.where or e.along or e.best_over or e.versus)]
-    across = [e for e in spec.expect if e.where or e.along or e.best_over or e.versus]
+    # judged in each cell (a versus_metric ratio: in the cells its where: selects), or across cells
+    per_cell = [e for e in spec.expect if e.versus_metric or not (e.where or e.along or e.best_over or e.versus)]
+    across = [e for e in spec.expect if not any(e is x for x in per_cell)]
     for c, params in enumerate(scenario.cells):
         v = values.get(c)
         cell = {"params": params, "metrics": {k: stats(x) for k, x in v.items()} if v else {}, "expect": []}
         if v:
             for e in per_cell:
+                if not all(_eq(params.get(k), w) for k, w in e.where.items()):
+                    continue
                 verdict = check(e, v[e.metric], versus=v.get(e.versus_metric))
                 cell["expect"].append(verdict)
                 summary["expect"].append({**verdict, "where": params})

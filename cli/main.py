@@ -112,8 +112,12 @@ def run(
     quick: bool = typer.Option(False, "--quick", help="Apply the scenario's quick: overrides."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar or metrics table."),
     no_figures: bool = typer.Option(False, "--no-figures", help="Skip drawing figures."),
+    view: bool = typer.Option(False, "--view", help="Watch run 0 of an arena scenario live in a pygame window "
+                              "(the 'view' extra); writes nothing."),
 ) -> None:
     """Run a scenario: metrics, figures, summary and expect verdicts into a run directory."""
+    if view:
+        _view(file, set_, quick)
     if resume is not None:
         from animat.dsl import ScenarioError
         from animat.dsl.loader import load_text
@@ -136,6 +140,67 @@ def run(
     scenario = _load(file, set_, quick)
     source = {"file": str(file), "text": file.read_text(), "sets": set_, "quick": quick}
     _execute(scenario, source, out, None, workers, batch, quiet, not no_figures)
+
+
+def _view(file: Path | None, sets: list[str], quick: bool) -> None:
+    from animat.plots.live import ViewerMissing, view_scenario
+
+    if file is None:
+        typer.echo("give a scenario file to view", err=True)
+        raise typer.Exit(2)
+    scenario = _load(file, sets, quick)
+    try:
+        view_scenario(scenario)
+    except (ViewerMissing, ValueError) as exc:
+        typer.echo(str(exc), err=True)
+        raise typer.Exit(2) from None
+    raise typer.Exit(0)
+
+
+@app.command()
+def replay(
+    run_dir: Path = typer.Argument(..., metavar="RUN_DIR", help="A run directory with recorded world.pose."),
+    trial: int = typer.Option(1, "--trial", min=1, help="Trial number within the phase (1-based)."),
+    out: Path = typer.Option(..., "-o", "--out", help="Output file: .gif (Pillow) or .mp4 (ffmpeg)."),
+    run: int = typer.Option(0, "--run", min=0, help="Which run."),
+    phase: str | None = typer.Option(None, "--phase", help="Which phase (default: the first)."),
+    cell: int | None = typer.Option(None, "--cell", min=0, help="Which sweep cell (default: the first)."),
+    fps: int = typer.Option(20, "--fps", min=1, help="Frames per second."),
+) -> None:
+    """Render a recorded arena trial as an animation, headless (matplotlib)."""
+    from animat.dsl import ScenarioError
+    from animat.dsl.loader import load_text
+    from animat.dsl.validate import prepare
+    from animat.plots.arena import replay as render
+    from animat.runs import load_npz, resume_source
+
+    try:
+        source = resume_source(run_dir)
+        probes = load_npz(run_dir / "probes.npz")
+    except OSError as exc:
+        typer.echo(f"{run_dir}: not a run directory with probes.npz ({exc.strerror})", err=True)
+        raise typer.Exit(2) from None
+    try:
+        scenario = prepare(load_text(source["text"], source["file"]), source["sets"], source["quick"])
+    except ScenarioError as exc:
+        _fail(exc)
+    if scenario.world_cls.type_name != "arena":
+        typer.echo(f"{run_dir}: replay draws an arena world; this run's world is "
+                   f"'{scenario.world_cls.type_name}'", err=True)
+        raise typer.Exit(2)
+    phases = [p.name for p in scenario.spec.schedule.phases] or ["main"]
+    if phase is not None and phase not in phases:
+        typer.echo(f"--phase: unknown phase '{phase}' (phases: {', '.join(phases)})", err=True)
+        raise typer.Exit(2)
+    if cell is not None and cell >= max(len(scenario.cells), 1):
+        typer.echo(f"--cell: {cell} is not a cell (the run has {len(scenario.cells) or 'no'} sweep cells)", err=True)
+        raise typer.Exit(2)
+    try:
+        frames = render(scenario, probes, out, trial - 1, run=run, phase=phase, cell=cell, fps=fps)
+    except ValueError as exc:
+        typer.echo(str(exc), err=True)
+        raise typer.Exit(2) from None
+    typer.echo(f"{out}: {frames} frames")
 
 
 @app.command()

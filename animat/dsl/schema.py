@@ -91,6 +91,7 @@ class MetricSpec(Strict):
     summary: Summary | None = Field(None, description="reduce over a run's trials (default: mean)")
     phase: str | None = Field(None, description="only trials of this phase")
     first: int | None = Field(None, ge=1, description="only the first N trials (of the phase)")
+    last: int | None = Field(None, ge=1, description="only the last N trials (of the phase) each run recorded")
     criterion: float | None = Field(None, description="summary trials_to / steps_to: the value a trial must reach")
 
     @model_validator(mode="after")
@@ -183,10 +184,11 @@ def _record(v: Any) -> Any:
 class FigureSpec(Strict):
     """A figure: learning_curve (a per-trial metric with seed bands), sweep (a metric along a sweep
     axis), bars (a vector metric's components against reference values), probe_curve (recorded
-    ports over trials), maze_policy (preferred moves and values of a grid maze, from probes)."""
+    ports over trials), maze_policy (preferred moves and values of a grid maze, from probes),
+    trajectories (recorded robot poses over the arena drawing)."""
 
     kind: Literal["learning_curve", "sweep", "bars", "probe_curve", "maze_policy", "receptive_fields",
-                  "output_map", "response_map"]
+                  "output_map", "response_map", "trajectories"]
     metric: str | None = None
     reference: list[float] = Field(default_factory=list, description="bars: the predicted values")
     ports: list[str] = Field(default_factory=list, description="probe_curve: recorded ports to draw")
@@ -197,9 +199,11 @@ class FigureSpec(Strict):
     info: str | None = Field(None, description="receptive_fields: recorded (M, N, N) information matrices port")
     weights: str | None = Field(None, description="receptive_fields: recorded (M,) output weights (shown as σ(w))")
     points: str | None = Field(None, description="receptive_fields: recorded input points drawn behind; "
-                               "output_map: the recorded inputs")
-    output: str | None = Field(None, description="output_map: the recorded output at each input")
-    at: list[int] = Field(default_factory=list, description="receptive_fields: trials to draw (default: the last)")
+                               "output_map: the recorded inputs; trajectories: the recorded pose")
+    output: str | None = Field(None, description="output_map: the recorded output at each input; "
+                               "trajectories: a recorded collision flag, marked on the path")
+    at: list[int] = Field(default_factory=list, description="receptive_fields: trials to draw (default: the last); "
+                          "trajectories: trials, 0-based (default: the first and last recorded)")
     phase: str | None = Field(None, description="output_map, receptive_fields: only probes of this phase")
     x: str | None = Field(None, description="sweep param on the x axis (kind: sweep)")
     series: str | None = Field(None, description="sweep param drawn as one line per value")
@@ -226,7 +230,7 @@ class FigureSpec(Strict):
         need = {"learning_curve": ["metric"], "sweep": ["metric", "x"], "bars": ["metric"],
                 "probe_curve": ["ports"], "maze_policy": ["policy", "values"],
                 "receptive_fields": ["centres", "info"], "output_map": ["points", "output"],
-                "response_map": ["input", "dims", "ranges", "output"]}[self.kind]
+                "response_map": ["input", "dims", "ranges", "output"], "trajectories": ["points"]}[self.kind]
         missing = [k for k in need if not getattr(self, k)]
         if missing:
             raise ValueError(f"a {self.kind} figure needs {' and '.join(missing)}")

@@ -19,6 +19,7 @@ from ..module import resolve
 from .errors import Problem, ScenarioError, dotted, suggest
 from .loader import Document, apply_overrides, load_file, load_text
 from .schema import ScenarioSpec
+from .templates import expand_uses
 
 if TYPE_CHECKING:
     from ..graph import Graph
@@ -116,6 +117,7 @@ def validate(doc: Document, axes: list[str] | None = None) -> Scenario:
     problems: list[Problem] = []
     if not isinstance(doc.data, dict):
         raise ScenarioError([doc.problem((), "expected a mapping of scenario keys (name, world, agent, ...)")])
+    doc = expand_uses(doc)  # use: templates become ordinary modules first (DESIGN §6)
     try:
         spec = ScenarioSpec.model_validate(doc.data)
     except ValidationError as exc:
@@ -283,9 +285,10 @@ def _check_refs(spec: ScenarioSpec, graph: Graph, world_cls, doc: Document, axes
             problems.append(doc.problem(path + ("metric",), f"unknown metric '{s.metric}'{hint}"))
     for i, e in enumerate(spec.expect):
         path = ("expect", i)
-        if e.versus_metric and (e.versus or e.where or e.along or e.best_over):
+        if e.versus_metric and (e.versus or e.along or e.best_over):
             problems.append(doc.problem(path, "versus_metric compares two metrics of the same runs: it takes no "
-                                        "where:, along:, best_over: or versus: (in a sweep it is judged per cell)"))
+                                        "along:, best_over: or versus: (in a sweep it is judged per cell, in the "
+                                        "cells where: selects)"))
         for name in (e.metric, e.versus_metric):
             if name and name not in metric_names:
                 problems.append(doc.problem(path, f"unknown metric '{name}'{suggest(name, metric_names)}"
@@ -302,6 +305,8 @@ def _check_refs(spec: ScenarioSpec, graph: Graph, world_cls, doc: Document, axes
                                         "is a scalar"))
         if f.kind == "maze_policy" and world_cls.type_name != "grid_maze":
             problems.append(doc.problem(path, "a maze_policy figure needs a grid_maze world"))
+        if f.kind == "trajectories" and world_cls.type_name != "arena":
+            problems.append(doc.problem(path, "a trajectories figure needs an arena world"))
         if f.metric and f.metric not in metric_names and not (
                 f.kind == "bars" and any(n.startswith(f.metric + "[") for n in metric_names)):
             hint = suggest(f.metric, metric_names)

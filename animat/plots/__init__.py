@@ -53,5 +53,9 @@ def _draw(scenario, merged: dict, summary: dict, probes: dict, f, path: Path) ->
         from .response import response_map
 
         response_map(scenario, path.parent.parent, f, path)
+    elif f.kind == "trajectories":
+        from .arena import trajectories
+
+        trajectories(scenario, probes, f, path)
     else:
         output_map(scenario, probes, f, path)
