@@ -98,14 +98,18 @@ class RangeFinder(Module):
         B, N = ctx.batch, len(self._angles)
         self._ends = np.zeros((B, N, 2))
         self._read = np.zeros((B, N))
+        self._a, self._trig, self._depth = np.zeros((B, N)), np.zeros((B, N)), np.zeros((B, N))
 
     def step(self, x, ctx: StepContext):
         p, out, active, view = self.params, self.out, ctx.active, self.view
         pose = view.pose
         R = p.range
-        a = pose[:, 2:3] + self._angles[None, :]
-        np.multiply(np.cos(a), R, out=self._ends[:, :, 0])
-        np.multiply(np.sin(a), R, out=self._ends[:, :, 1])
+        a, trig = self._a, self._trig
+        np.add(pose[:, 2:3], self._angles[None, :], out=a)  # world angle of each ray
+        np.cos(a, out=trig)
+        np.multiply(trig, R, out=self._ends[:, :, 0])
+        np.sin(a, out=trig)
+        np.multiply(trig, R, out=self._ends[:, :, 1])
         self._ends += pose[:, None, :2]
         read, ends = self._read, self._ends
         raycast = view.raycast
@@ -119,10 +123,11 @@ class RangeFinder(Module):
             np.clip(read, 0.0, R, out=read)
         if p.dropout > 0.0:
             miss = self.rng.uniform(read.shape[1], mask=active) < p.dropout
-            read[miss] = R
+            np.copyto(read, R, where=miss)
         m = active[:, None]
         np.copyto(out["ranges"], read, where=m)
-        np.copyto(out["depth"], read / R, where=m)
+        np.divide(read, R, out=self._depth)
+        np.copyto(out["depth"], self._depth, where=m)
         return out
 
 

@@ -333,10 +333,6 @@ def _start_region(p: ArenaParams):
     return None
 
 
-def _wrap(a: np.ndarray | float):
-    return (np.asarray(a) + math.pi) % (2 * math.pi) - math.pi
-
-
 class _Row:
     """One batch row's pymunk space, robot and collision record."""
 
@@ -480,9 +476,11 @@ class Arena(World):
         self.progress = np.zeros(B)  # forward displacement this trial (m)
         self.rows = [_Row() for _ in range(B)]
         self._prev = np.zeros((B, 3))
-        self._v, self._w = np.zeros(B), np.zeros(B)
-        self._d = np.zeros(B)
-        self._reached = np.zeros(B, bool)
+        self._v, self._w, self._left, self._right = (np.zeros(B) for _ in range(4))
+        self._dx, self._dy, self._d, self._fwd, self._speed = (np.zeros(B) for _ in range(5))
+        self._tmp, self._total, self._heading = np.zeros(B), np.zeros(B), np.zeros(B)
+        self._terms = np.zeros((len(self.TERMS), B))
+        self._reached, self._ends, self._done, self._cut = (np.zeros(B, bool) for _ in range(4))
         self._layouts: dict[tuple[int, int], list] = {}
         self._view: ArenaView | None = None
 
@@ -495,6 +493,9 @@ class Arena(World):
         self.landmark_ids = np.array([m.id for m in p.landmarks], dtype=np.int64)
         for a in (self.goal_xy, self.goal_r, self.landmark_xy, self.landmark_ids):
             a.flags.writeable = False
+        G = len(self.goal_xy)  # goal buffers (the count may change with a phase's params)
+        self._gdx, self._gdy = np.zeros((self.batch, G)), np.zeros((self.batch, G))
+        self._inside = np.zeros((self.batch, G), bool)
         self._sub_dt = p.dt / p.substeps
         self._layouts = {}
 
@@ -618,9 +619,12 @@ class Arena(World):
             self._space(b, self.layout(b, int(self.trials[b]) - 1), self.s[b])
 
     def _publish_pose(self, mask: np.ndarray) -> None:
-        pose = self.out["pose"]
+        pose, h = self.out["pose"], self._heading
         np.copyto(pose, self.s, where=mask[:, None])
-        np.copyto(pose[:, 2], _wrap(self.s[:, 2]), where=mask)
+        np.add(self.s[:, 2], math.pi, out=h)  # the heading wrapped into [−π, π)
+        np.mod(h, 2 * math.pi, out=h)
+        h -= math.pi
+        np.copyto(pose[:, 2], h, where=mask)
 
     def _command(self) -> None:
         """v, ω of every row from the drive command, after the limits."""
@@ -629,8 +633,8 @@ class Arena(World):
             np.clip(cmd[:, 0], d.min_speed, d.max_speed, out=self._v)
             np.clip(cmd[:, 1], -d.max_turn, d.max_turn, out=self._w)
         else:
-            left = np.clip(cmd[:, 0], -d.max_wheel, d.max_wheel)
-            right = np.clip(cmd[:, 1], -d.max_wheel, d.max_wheel)
+            left = np.clip(cmd[:, 0], -d.max_wheel, d.max_wheel, out=self._left)
+            right = np.clip(cmd[:, 1], -d.max_wheel, d.max_wheel, out=self._right)
             np.add(left, right, out=self._v)
             self._v *= 0.5
             np.subtract(right, left, out=self._w)
@@ -690,45 +694,74 @@ class Arena(World):
         self.rows[b].space.reindex_shapes_for_body(body)
 
     def _account(self, mask: np.ndarray) -> None:
-        """Everything derived from the poses before and after the tick (vectorised over rows)."""
-        p, out, s, prev = self.params, self.out, self.s, self._prev
-        dx, dy = s[:, 0] - prev[:, 0], s[:, 1] - prev[:, 1]
-        d = np.hypot(dx, dy, out=self._d)
-        fwd = dx * np.cos(prev[:, 2]) + dy * np.sin(prev[:, 2])
-        speed = fwd / p.dt
-        rows = mask
+        """Everything derived from the poses before and after the tick, vectorised over rows, into
+        buffers preallocated at build (nothing is allocated per tick)."""
+        p, out, s, prev, rows = self.params, self.out, self.s, self._prev, mask
+        dx, dy, d, fwd, speed, tmp, total = self._dx, self._dy, self._d, self._fwd, self._speed, self._tmp, self._total
+        np.subtract(s[:, 0], prev[:, 0], out=dx)
+        np.subtract(s[:, 1], prev[:, 1], out=dy)
+        np.hypot(dx, dy, out=d)
+        np.cos(prev[:, 2], out=tmp)
+        np.multiply(dx, tmp, out=fwd)
+        np.sin(prev[:, 2], out=tmp)
+        tmp *= dy
+        fwd += tmp  # displacement along the heading at the start of the tick
+        np.divide(fwd, p.dt, out=speed)
         np.copyto(out["distance"], d, where=rows)
         np.copyto(out["speed"], speed, where=rows)
         np.copyto(out["turn"], self._w, where=rows)
-        reached = self._reached
-        reached[:] = False
+        reached, ends = self._reached, self._ends
         if len(self.goal_xy):
-            gd = np.hypot(s[:, None, 0] - self.goal_xy[None, :, 0], s[:, None, 1] - self.goal_xy[None, :, 1])
-            inside = gd <= self.goal_r[None, :]
-            reached[:] = inside.any(axis=1)
-            ends = (inside & self.goal_ends[None, :]).any(axis=1)
+            gx, gy, inside = self._gdx, self._gdy, self._inside
+            np.subtract(s[:, 0:1], self.goal_xy[None, :, 0], out=gx)
+            np.subtract(s[:, 1:2], self.goal_xy[None, :, 1], out=gy)
+            np.hypot(gx, gy, out=gx)
+            np.less_equal(gx, self.goal_r[None, :], out=inside)
+            np.any(inside, axis=1, out=reached)
+            inside &= self.goal_ends[None, :]
+            np.any(inside, axis=1, out=ends)
         else:
-            ends = reached
+            reached[:] = False
+            ends[:] = False
         hit = out["collision"]
-        rw = p.rewards
-        terms = {"collision": rw.collision * hit, "speed": rw.speed * speed, "turn": rw.turn * np.abs(self._w),
-                 "goal": rw.goal * reached}
-        total = rw.step + terms["collision"] + terms["speed"] + terms["turn"] + terms["goal"]
-        for k in self.TERMS:
-            np.copyto(out[f"reward_{k}"], terms[k], where=rows)
-            np.add(out[f"return_{k}"], terms[k], out=out[f"return_{k}"], where=rows)
+        rw, terms = p.rewards, self._terms
+        np.multiply(hit, rw.collision, out=terms[0])
+        np.multiply(speed, rw.speed, out=terms[1])
+        np.abs(self._w, out=tmp)
+        np.multiply(tmp, rw.turn, out=terms[2])
+        np.multiply(reached, rw.goal, out=terms[3])
+        np.add(terms[0], rw.step, out=total)
+        for k in range(1, 4):
+            total += terms[k]
+        for k, term in zip(self.TERMS, terms):
+            np.copyto(out[f"reward_{k}"], term, where=rows)
+            np.add(out[f"return_{k}"], term, out=out[f"return_{k}"], where=rows)
         np.copyto(out["reward"], total, where=rows)
         np.copyto(out["goal"], reached, where=rows)
-        done = ends | (hit if p.on_collision == "end" else False)
+        done = self._done
+        if p.on_collision == "end":
+            np.logical_or(ends, hit, out=done)
+        else:
+            np.copyto(done, ends)
         np.copyto(out["done"], done, where=rows)
-        cut = (self.t >= p.limit) & ~done if p.limit else np.zeros_like(mask)
-        np.copyto(out["truncated"], cut, where=rows)
+        if p.limit:
+            np.greater_equal(self.t, p.limit, out=self._cut)
+            self._cut &= ~done
+            np.copyto(out["truncated"], self._cut, where=rows)
+        else:
+            np.copyto(out["truncated"], False, where=rows)
         np.add(out["trial_distance"], d, out=out["trial_distance"], where=rows)
         np.add(out["trial_time"], p.dt, out=out["trial_time"], where=rows)
         np.add(out["trial_collisions"], hit, out=out["trial_collisions"], where=rows)
         np.add(self.progress, fwd, out=self.progress, where=rows)
         tc, td, tt = out["trial_collisions"], out["trial_distance"], out["trial_time"]
-        np.copyto(out["collisions_per_m"], tc / np.maximum(td, p.min_distance), where=rows)
-        np.copyto(out["mean_speed"], self.progress / np.maximum(tt, 1e-12), where=rows)
-        np.copyto(out["time_between"], tt / np.maximum(tc, 1.0), where=rows)
+        np.maximum(td, p.min_distance, out=tmp)
+        np.divide(tc, tmp, out=tmp)
+        np.copyto(out["collisions_per_m"], tmp, where=rows)
+        np.maximum(tt, 1e-12, out=tmp)
+        np.divide(self.progress, tmp, out=tmp)
+        np.copyto(out["mean_speed"], tmp, where=rows)
+        np.maximum(tc, 1.0, out=tmp)
+        np.divide(tt, tmp, out=tmp)
+        np.copyto(out["time_between"], tmp, where=rows)
         self._publish_pose(mask)

@@ -231,3 +231,22 @@ def test_a_robot_pinned_in_a_corner_can_still_turn_out_of_it():
         away.append(math.hypot(w.out["pose"][0, 0] - 4.77, w.out["pose"][0, 1] - 0.202))
     assert hits[0] and not all(hits[-10:])
     assert max(away) > 0.2
+
+
+def test_limit_truncates_and_a_polygon_robot_collides_with_its_corners():
+    spec = {"type": "arena", "size": [4.0, 4.0], "limit": 5, "start": {"pose": [2.0, 2.0, 0.0]},
+            "robot": {"shape": "polygon", "radius": 0.3, "points": [[0.3, 0.0], [-0.2, 0.2], [-0.2, -0.2]]}}
+    w = world(spec)
+    drive(w, [0.5, 0.0], 4)
+    assert not w.out["truncated"][0]
+    drive(w, [0.5, 0.0], 1)
+    assert w.out["truncated"][0] and not w.out["done"][0]
+    w.reset(np.ones(1, bool))
+    hit_at = None
+    for t in range(40):  # the nose (0.3 m ahead) meets the wall's face at x = 3.95 after 1.65 m
+        drive(w, [0.5, 0.0], 1)
+        if w.out["collision"][0]:
+            hit_at = t
+            break
+    assert hit_at is not None and w.out["contact"][0, 0] == pytest.approx(3.95, abs=0.03)
+    assert 2.0 + 0.05 * hit_at + 0.3 < 3.95 + 0.05
