@@ -13,7 +13,7 @@ from typer.testing import CliRunner
 
 from animat.cli.main import app
 from animat.dsl import ScenarioError, load_scenario, load_scenario_text
-from animat.runs import new_run_dir, run_scenario
+from animat.runs import finish, new_run_dir, plan_jobs, run_job, run_scenario
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 FAST = SCENARIOS / "ch6_local_navigation_fast.yaml"
@@ -70,6 +70,30 @@ def test_the_scenario_is_bit_identical_batched_and_one_run_at_a_time(tmp_path):
     b, _ = _run(FAST, tmp_path / "b", TINY, workers=1, batch=1, figures=False)
     assert (a / "metrics.csv").read_text() == (b / "metrics.csv").read_text()
     assert len((a / "metrics.csv").read_text().splitlines()) == 1 + 2 * 5
+
+
+def test_an_interrupted_run_resumes_to_the_same_numbers(tmp_path):
+    sets = ["runs=2", "schedule.phases.0.trials=6", "schedule.phases.1.trials=2", "schedule.max_steps=150",
+            "sweep.agent.commands.drive=[learned.command]", "figures=[]"]
+    whole, _ = _run(FAST, tmp_path / "whole", sets, workers=1, figures=False)
+    scenario = load_scenario(str(FAST), sets)
+    out = new_run_dir(scenario, tmp_path / "cut")
+    jobs = plan_jobs(scenario)
+    holder = {"interrupt": False, "sim": None}
+    ticks = []
+
+    def progress(trials, n):  # interrupt in the middle of the fifth trial (the spaces are rebuilt on resume)
+        ticks.append(n)
+        if sum(ticks) > 700:
+            holder["sim"].interrupt = True
+
+    assert run_job(scenario.doc, jobs[0], out, progress=progress, holder=holder) == "interrupted"
+    finish(scenario, jobs, out, "interrupted", figures=False)
+    assert 1 < len((out / "metrics.csv").read_text().splitlines()) < 1 + 2 * 8
+    source = {"file": str(FAST), "text": FAST.read_text(), "sets": sets, "quick": False}
+    resumed = run_scenario(scenario, source, out, workers=1, progress=False, figures=False)
+    assert resumed.status == "complete"
+    assert (out / "metrics.csv").read_text() == (whole / "metrics.csv").read_text()
 
 
 def test_view_without_pygame_says_what_to_install(monkeypatch):

@@ -89,8 +89,10 @@ Sensors (agent modules in :mod:`animat.behaviours.sensors`) read the arena
 through :meth:`Arena.view`, a read-only :class:`ArenaView` handed to them at build.
 
 Checkpoints hold the pose, the counters and the running totals; a resumed run
-rebuilds each space at the saved pose, without the solver's contact cache of
-that instant (a resume in mid-contact may differ in the last bits).
+rebuilds each space at the saved pose. The solver's contact cache is not saved,
+and need not be: a tick never starts in contact (a collision puts the robot back
+where it was free, or ends the trial), so a resume reaches the same numbers
+(``tests/test_ch6.py``).
 """
 
 from __future__ import annotations
