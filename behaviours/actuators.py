@@ -61,26 +61,36 @@ class Unicycle(Module):
         return problems
 
     def build(self, ctx) -> None:
+        B = ctx.batch
         self._k = ctx.dims["k"]
-        self._raw = np.zeros((ctx.batch, 2))
+        p = self.params
+        self._raw, self._cmd = np.zeros((B, 2)), np.zeros((B, 2))
+        self._lo, self._hi = np.array([p.min_speed, -p.max_turn]), np.array([p.max_speed, p.max_turn])
+        self._diff, self._sat, self._conf = np.zeros((B, 2), bool), np.zeros(B, bool), np.ones(B)
 
     def step(self, x, ctx):
         p, out, active = self.params, self.out, ctx.active
-        u, raw = x["u"], self._raw
+        u, raw, cmd = x["u"], self._raw, self._cmd
         if self._k == 2:
             np.multiply(u[:, 0], p.speed_scale, out=raw[:, 0])
             raw[:, 0] += p.speed_offset
         else:
             raw[:, 0] = p.cruise
         np.multiply(u[:, -1], p.turn_scale, out=raw[:, 1])
-        cmd = np.stack([np.clip(raw[:, 0], p.min_speed, p.max_speed), np.clip(raw[:, 1], -p.max_turn, p.max_turn)],
-                       axis=1)
+        np.clip(raw, self._lo, self._hi, out=cmd)
         m = active[:, None]
         np.copyto(out["out"], cmd, where=m)
-        np.copyto(out["saturated"], (cmd != raw).any(axis=1), where=active)
+        np.not_equal(cmd, raw, out=self._diff)
+        np.any(self._diff, axis=1, out=self._sat)
+        np.copyto(out["saturated"], self._sat, where=active)
         sig = x.get("sigma")
-        conf = 1.0 - np.minimum(1.0, sig[:, -1] / p.sigma_ref) if sig is not None else np.ones(len(u))
-        np.copyto(out["confidence"], conf, where=active)
+        if sig is not None:  # 1 − min(1, σ/σ_ref)
+            conf = np.divide(sig[:, -1], p.sigma_ref, out=self._conf)
+            np.minimum(conf, 1.0, out=conf)
+            np.subtract(1.0, conf, out=conf)
+            np.copyto(out["confidence"], conf, where=active)
+        else:
+            np.copyto(out["confidence"], 1.0, where=active)
         return out
 
 
@@ -105,19 +115,23 @@ class Differential(Module):
     example: ClassVar = {"params": {"mode": "unicycle", "max_wheel": 0.5}, "inputs": {"u": (2,)}}
 
     def build(self, ctx) -> None:
-        self._raw = np.zeros((ctx.batch, 2))
+        B = ctx.batch
+        self._raw, self._cmd, self._half = np.zeros((B, 2)), np.zeros((B, 2)), np.zeros(B)
+        self._diff, self._sat = np.zeros((B, 2), bool), np.zeros(B, bool)
 
     def step(self, x, ctx):
-        p, out, active, raw = self.params, self.out, ctx.active, self._raw
+        p, out, active, raw, cmd = self.params, self.out, ctx.active, self._raw, self._cmd
         u = x["u"]
         if p.mode == "unicycle":
-            half = 0.5 * p.wheel_base * u[:, 1]
+            half = np.multiply(u[:, 1], 0.5 * p.wheel_base, out=self._half)
             np.subtract(u[:, 0], half, out=raw[:, 0])
             np.add(u[:, 0], half, out=raw[:, 1])
         else:
             np.multiply(u, p.scale, out=raw)
-        cmd = np.clip(raw, -p.max_wheel, p.max_wheel)
+        np.clip(raw, -p.max_wheel, p.max_wheel, out=cmd)
         m = active[:, None]
         np.copyto(out["out"], cmd, where=m)
-        np.copyto(out["saturated"], (cmd != raw).any(axis=1), where=active)
+        np.not_equal(cmd, raw, out=self._diff)
+        np.any(self._diff, axis=1, out=self._sat)
+        np.copyto(out["saturated"], self._sat, where=active)
         return out

@@ -103,8 +103,8 @@ class Blend(Module):
     def build(self, ctx) -> None:
         B = ctx.batch
         self._slots = [i for i in range(1, SLOTS + 1) if f"cmd_{i}" in ctx.in_shapes]
-        self._num = np.zeros((B, ctx.dims["d"]))
-        self._den, self._best = np.zeros(B), np.zeros(B)
+        self._num, self._term = np.zeros((B, ctx.dims["d"])), np.zeros((B, ctx.dims["d"]))
+        self._den, self._best, self._c = np.zeros(B), np.zeros(B), np.zeros(B)
 
     def step(self, x, ctx):
         out, active = self.out, ctx.active
@@ -112,13 +112,20 @@ class Blend(Module):
         num[:] = 0.0
         den[:] = 0.0
         best[:] = 0.0
+        c = self._c
         for i in self._slots:
-            c = x.get(f"confidence_{i}")
-            c = np.ones(len(den)) if c is None else np.maximum(c, 0.0)
-            num += c[:, None] * x[f"cmd_{i}"]
+            conf = x.get(f"confidence_{i}")
+            if conf is None:
+                c[:] = 1.0
+            else:
+                np.maximum(conf, 0.0, out=c)
+            np.multiply(x[f"cmd_{i}"], c[:, None], out=self._term)
+            num += self._term
             den += c
             np.maximum(best, c, out=best)
-        cmd = np.divide(num, den[:, None], out=np.zeros_like(num), where=den[:, None] > 0)
+        cmd = self._term
+        cmd[:] = 0.0
+        np.divide(num, den[:, None], out=cmd, where=den[:, None] > 0)
         np.copyto(out["command"], cmd, where=active[:, None])
         np.copyto(out["confidence"], best, where=active)
         return out
@@ -155,6 +162,8 @@ class Escape(Module):
         B = ctx.batch
         self.left = np.zeros(B, np.int64)  # ticks of escape left
         self.direction = np.ones(B)  # +1 turn left, −1 turn right
+        self._bump, self._on, self._away = np.zeros(B, bool), np.zeros(B, bool), np.zeros(B, bool)
+        self._cmd = np.zeros((B, 2))
 
     def reset(self, mask: np.ndarray) -> None:
         self.left[mask] = 0
@@ -162,20 +171,25 @@ class Escape(Module):
 
     def step(self, x, ctx):
         p, out, active = self.params, self.out, ctx.active
-        bump = x["bump"] & active
+        bump = np.logical_and(x["bump"], active, out=self._bump)
         side = x.get("side")
-        if side is not None:
-            np.copyto(self.direction, np.where(side > 0, -1.0, 1.0), where=bump)
-        else:
-            self.direction[bump] = 1.0
-        self.left[bump] = p.duration
-        on = (self.left > 0) & active
-        cmd = np.where(on[:, None], np.stack([np.full(len(on), p.reverse), p.turn * self.direction], axis=1),
-                       np.array([p.cruise, 0.0]))
+        np.copyto(self.direction, 1.0, where=bump)
+        if side is not None:  # a contact on the left turns right
+            np.greater(side, 0.0, out=self._away)
+            self._away &= bump
+            np.copyto(self.direction, -1.0, where=self._away)
+        np.copyto(self.left, p.duration, where=bump)
+        on = np.greater(self.left, 0, out=self._on)
+        on &= active
+        cmd = self._cmd
+        cmd[:, 0] = p.cruise
+        cmd[:, 1] = 0.0
+        np.copyto(cmd[:, 0], p.reverse, where=on)
+        np.multiply(self.direction, p.turn, out=cmd[:, 1], where=on)
         m = active[:, None]
         np.copyto(out["command"], cmd, where=m)
         np.copyto(out["active"], on, where=active)
-        np.copyto(out["confidence"], on.astype(float), where=active)
+        np.copyto(out["confidence"], on, where=active)
         self.left -= on
         return out
 
@@ -199,6 +213,8 @@ class Wander(Module):
         B = ctx.batch
         self.omega = np.zeros(B)
         self.age = np.zeros(B, np.int64)
+        self._fresh, self._rem = np.zeros(B, bool), np.zeros(B, np.int64)
+        self._cmd = np.zeros((B, 2))
 
     def reset(self, mask: np.ndarray) -> None:
         self.age[mask] = 0
@@ -206,12 +222,19 @@ class Wander(Module):
     def step(self, x, ctx):
         p, out, active = self.params, self.out, ctx.active
         if ctx.deterministic:
-            self.omega[active] = 0.0
+            np.copyto(self.omega, 0.0, where=active)
         else:
-            fresh = active & (self.age % p.hold == 0)
-            u = self.rng.uniform(1, mask=fresh)[:, 0]
-            np.copyto(self.omega, p.max_turn * (2.0 * u - 1.0), where=fresh)
+            np.remainder(self.age, p.hold, out=self._rem)  # a fresh turn every hold ticks
+            np.equal(self._rem, 0, out=self._fresh)
+            self._fresh &= active
+            u = self.rng.uniform(1, mask=self._fresh)[:, 0]
+            u *= 2.0
+            u -= 1.0
+            u *= p.max_turn
+            np.copyto(self.omega, u, where=self._fresh)
             self.age += active
-        np.copyto(out["command"], np.stack([np.full(len(active), p.cruise), self.omega], axis=1),
-                  where=active[:, None])
+        cmd = self._cmd
+        cmd[:, 0] = p.cruise
+        cmd[:, 1] = self.omega
+        np.copyto(out["command"], cmd, where=active[:, None])
         return out

@@ -150,14 +150,17 @@ class Bumper(Module):
 
     def build(self, ctx) -> None:
         self.view = _view(ctx, "bumper")
+        self._ang, self._side = np.zeros(ctx.batch), np.zeros(ctx.batch)
 
     def step(self, x, ctx):
         view, out, active = self.view, self.out, ctx.active
-        bump = view.collision
-        ang = np.where(bump, view.contact_bearing, 0.0)
+        bump, ang = view.collision, self._ang
+        ang[:] = 0.0
+        np.copyto(ang, view.contact_bearing, where=bump)
+        np.sign(ang, out=self._side)
         np.copyto(out["bump"], bump, where=active)
         np.copyto(out["angle"], ang, where=active)
-        np.copyto(out["side"], np.sign(ang) * bump, where=active)
+        np.copyto(out["side"], self._side, where=active)
         return out
 
 
@@ -178,15 +181,19 @@ class Compass(Module):
 
     def build(self, ctx) -> None:
         self.view = _view(ctx, "compass")
+        self._h, self._sc = np.zeros(ctx.batch), np.zeros((ctx.batch, 2))
 
     def step(self, x, ctx):
         p, out, active = self.params, self.out, ctx.active
-        h = self.view.pose[:, 2].copy()
+        h = self._h
+        np.copyto(h, self.view.pose[:, 2])
         if p.noise > 0.0:
             h += p.noise * self.rng.normal(1, mask=active)[:, 0]
-        h = _wrap(h)
+            np.copyto(h, _wrap(h))
+        np.cos(h, out=self._sc[:, 0])
+        np.sin(h, out=self._sc[:, 1])
         np.copyto(out["heading"], h, where=active)
-        np.copyto(out["sincos"], np.stack([np.cos(h), np.sin(h)], axis=1), where=active[:, None])
+        np.copyto(out["sincos"], self._sc, where=active[:, None])
         return out
 
 
