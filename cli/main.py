@@ -166,6 +166,7 @@ def replay(
     phase: str | None = typer.Option(None, "--phase", help="Which phase (default: the first)."),
     cell: int | None = typer.Option(None, "--cell", min=0, help="Which sweep cell (default: the first)."),
     fps: int = typer.Option(20, "--fps", min=1, help="Frames per second."),
+    every: int = typer.Option(1, "--every", min=1, help="Draw every N-th recorded step."),
 ) -> None:
     """Render a recorded arena trial as an animation, headless (matplotlib)."""
     from animat.dsl import ScenarioError
@@ -196,7 +197,7 @@ def replay(
         typer.echo(f"--cell: {cell} is not a cell (the run has {len(scenario.cells) or 'no'} sweep cells)", err=True)
         raise typer.Exit(2)
     try:
-        frames = render(scenario, probes, out, trial - 1, run=run, phase=phase, cell=cell, fps=fps)
+        frames = render(scenario, probes, out, trial - 1, run=run, phase=phase, cell=cell, fps=fps, every=every)
     except ValueError as exc:
         typer.echo(str(exc), err=True)
         raise typer.Exit(2) from None

@@ -50,9 +50,9 @@ def test_fast_scenario_draws_its_figures_and_replays_a_trial(fast_run, tmp_path)
     figs = set(outcome.summary["figures"])
     assert {"collisions-per-metre.png", "trajectories-train.png", "trajectories-test.png", "steering.png"} <= figs
     gif = tmp_path / "trial.gif"
-    res = runner.invoke(app, ["replay", str(run_dir), "--trial", "50", "-o", str(gif)])
+    res = runner.invoke(app, ["replay", str(run_dir), "--trial", "50", "--every", "10", "-o", str(gif)])
     assert res.exit_code == 0, res.output
-    assert "301 frames" in res.output  # the first pose and 300 transitions
+    assert "31 frames" in res.output  # every 10th of the first pose and 300 transitions
     assert gif.read_bytes()[:6] in (b"GIF89a", b"GIF87a")
     res = runner.invoke(app, ["replay", str(run_dir), "--trial", "2", "-o", str(gif)])
     assert res.exit_code == 2
