@@ -1,8 +1,9 @@
 """Chapter 6: adaptive local navigation in the pymunk arena (Prescott & Mayhew 1992).
 
 The fast scenario in the default suite (its expect:, its figures, a replay of one recorded
-trial), determinism of the whole scenario batched and one run at a time, the viewer's message
-without pygame; the full ten-seed scenario under slow."""
+trial), determinism of the whole scenario batched and one run at a time, resume after an
+interrupt, the viewer's message without pygame; the full ten-seed scenarios (steering only, and
+speed and steering) under slow."""
 
 import json
 import sys
@@ -17,7 +18,6 @@ from animat.runs import finish, new_run_dir, plan_jobs, run_job, run_scenario
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 FAST = SCENARIOS / "ch6_local_navigation_fast.yaml"
-FULL = SCENARIOS / "ch6_local_navigation.yaml"
 runner = CliRunner()
 
 
@@ -120,8 +120,9 @@ figures:
 
 
 @pytest.mark.slow
-def test_full_local_navigation(tmp_path):
-    run_dir, outcome = _run(FULL, tmp_path, workers=1, figures=True)
+@pytest.mark.parametrize("name", ["ch6_local_navigation.yaml", "ch6_local_navigation_speed.yaml"])
+def test_full_local_navigation(tmp_path, name):
+    run_dir, outcome = _run(SCENARIOS / name, tmp_path, workers=1, figures=True)
     assert outcome.status == "complete"
     summary = json.loads((run_dir / "summary.json").read_text())
     assert all(e["pass"] for e in summary["expect"]), summary["expect"]
