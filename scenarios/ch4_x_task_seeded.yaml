@@ -96,6 +96,10 @@ expect:   # measured on seed 1993 (scenarios/README.md, "Fuzzy seeding"); C: cod
      versus: {agent.modules.code.init.rules: null, agent.modules.out.init.rules: null},
      thesis: "learning from the rules ends better than learning from scratch (0.961 / 0.909)"}
 figures:
+  - {kind: metric_series, metrics: [score_0, score_1000, score_2500, score_5000, score_10000, score_20000,
+                                    score_30000, score],
+     xs: [0, 1000, 2500, 5000, 10000, 20000, 30000, 40000], xlabel: training inputs, ylabel: test score,
+     file: learning-curves.png, title: "X task: test score against training inputs, from rules and from random centres"}
   - {kind: receptive_fields, centres: code.centres, info: code.info, weights: out.weights, phase: train_40000,
      file: fields.png, title: "X task from rules: receptive fields and output probabilities after 40,000 inputs"}
 quick:    # the seeded net only, 2 runs, every phase an eighth as long (5,000 inputs), a 25×25 test grid

@@ -188,7 +188,7 @@ class FigureSpec(Strict):
     trajectories (recorded robot poses over the arena drawing)."""
 
     kind: Literal["learning_curve", "sweep", "bars", "probe_curve", "maze_policy", "receptive_fields",
-                  "output_map", "response_map", "trajectories"]
+                  "output_map", "response_map", "metric_series", "trajectories"]
     metric: str | None = None
     reference: list[float] = Field(default_factory=list, description="bars: the predicted values")
     ports: list[str] = Field(default_factory=list, description="probe_curve: recorded ports to draw")
@@ -212,7 +212,11 @@ class FigureSpec(Strict):
     title: str = ""
     file: str | None = None
     ylim: list[float] | None = Field(None, min_length=2, max_length=2, description="[low, high] of the y axis")
-    log: bool = Field(False, description="learning_curve: a logarithmic y axis")
+    log: bool = Field(False, description="learning_curve, metric_series: a logarithmic y axis")
+    metrics: list[str] = Field(default_factory=list, description="metric_series: scalar metrics read as one curve")
+    xs: list[float] = Field(default_factory=list, description="metric_series: the x of each metric")
+    xlabel: str = Field("", description="metric_series: the x axis label")
+    ylabel: str = Field("", description="metric_series: the y axis label")
     shade: Literal["sigmoid", "signed"] = Field(
         "sigmoid", description="receptive_fields: colour each unit by σ(w) (a logistic output), or by w/max|w| "
         "(weights of any scale, e.g. an ASE's), labelled with w")
@@ -230,10 +234,14 @@ class FigureSpec(Strict):
         need = {"learning_curve": ["metric"], "sweep": ["metric", "x"], "bars": ["metric"],
                 "probe_curve": ["ports"], "maze_policy": ["policy", "values"],
                 "receptive_fields": ["centres", "info"], "output_map": ["points", "output"],
-                "response_map": ["input", "dims", "ranges", "output"], "trajectories": ["points"]}[self.kind]
+                "response_map": ["input", "dims", "ranges", "output"], "metric_series": ["metrics", "xs"],
+                "trajectories": ["points"]}[self.kind]
         missing = [k for k in need if not getattr(self, k)]
         if missing:
             raise ValueError(f"a {self.kind} figure needs {' and '.join(missing)}")
+        if self.kind == "metric_series" and len(self.metrics) != len(self.xs):
+            raise ValueError(f"a metric_series figure needs one x per metric ({len(self.metrics)} metrics, "
+                             f"{len(self.xs)} xs)")
         if self.kind == "response_map" and (len(self.dims) != 2 or len(self.ranges) != 2
                                             or any(len(r) != 2 for r in self.ranges)):
             raise ValueError("a response_map figure needs two dims and two [low, high] ranges")

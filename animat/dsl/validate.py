@@ -316,6 +316,10 @@ def _check_refs(spec: ScenarioSpec, graph: Graph, world_cls, doc: Document, axes
                 problems.append(doc.problem(path, f"'{key}' is not a sweep axis{suggest(key, axes)}"))
         named = [(k, getattr(f, k)) for k in ("policy", "values", "centres", "info", "weights", "points", "output")
                  if not (f.kind == "response_map" and k == "output")]
+        for j, name in enumerate(f.metrics):
+            if name not in metric_names:
+                problems.append(doc.problem(path + ("metrics", j), f"unknown metric '{name}'"
+                                            f"{suggest(name, metric_names)}"))
         if f.kind == "receptive_fields" and f.dims and f.centres:
             shape = port(f.centres, path + ("centres",))
             if shape is not None and (len(f.dims) != 2 or len(shape) != 2 or any(not 0 <= d < shape[-1]

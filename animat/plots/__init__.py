@@ -49,6 +49,10 @@ def _draw(scenario, merged: dict, summary: dict, probes: dict, f, path: Path) ->
         maze_policy(scenario, probes, f, path)
     elif f.kind == "receptive_fields":
         receptive_fields(scenario, probes, f, path)
+    elif f.kind == "metric_series":
+        from .curves import metric_series
+
+        metric_series(scenario, summary, f, path)
     elif f.kind == "response_map":
         from .response import response_map
 

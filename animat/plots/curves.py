@@ -182,3 +182,44 @@ def compare_curves(series: list[tuple[str, dict[str, np.ndarray]]], metric: str,
     ax.legend(fontsize=8)
     ax.set_title(title or f"{metric} per trial (median; band: 25–75th percentile of runs)", fontsize=9)
     _save(fig, path)
+
+
+def metric_series(scenario, summary: dict, f, path: Path) -> None:
+    """Several scalar metrics read as one curve, metric i at x = ``xs[i]`` (e.g. test scores after
+    1,000, 2,500, … training inputs): the mean over runs with its 95% interval, one line per
+    sweep cell."""
+    import matplotlib.pyplot as plt
+
+    cells = summary.get("cells") or [{"params": {}, "metrics": summary["metrics"]}]
+    fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    for c in cells:
+        pts = [(x, c["metrics"][m]) for x, m in zip(f.xs, f.metrics) if m in c["metrics"]]
+        ys = [m["mean"] for _, m in pts]
+        es = [(m["ci95"][1] - m["ci95"][0]) / 2 for _, m in pts]
+        names = _short_names(list(c["params"]))
+        label = ", ".join(f"{names[k]}={v}" for k, v in c["params"].items()) or None
+        ax.errorbar([x for x, _ in pts], ys, yerr=es, marker="o", capsize=3, label=label)
+    ax.set_xlabel(f.xlabel or "x")
+    ax.set_ylabel(f.ylabel or "metric")
+    ax.set_title(f.title or f"{scenario.name}: {', '.join(f.metrics[:3])}{', …' if len(f.metrics) > 3 else ''}")
+    if len(cells) > 1:
+        ax.legend(fontsize=7)
+    if f.ylim:
+        ax.set_ylim(*f.ylim)
+    if f.log:
+        ax.set_yscale("log")
+    _save(fig, path)
+
+
+def _short_names(keys: list[str]) -> dict[str, str]:
+    """The shortest dotted suffix of each key that tells it from the others
+    (``agent.modules.code.init.rules`` and ``agent.modules.out.init.rules``: ``code.init.rules``, …)."""
+    out = {}
+    for k in keys:
+        parts = k.split(".")
+        for n in range(1, len(parts) + 1):
+            tail = ".".join(parts[-n:])
+            if sum(o.endswith(tail) and (o == tail or o.endswith("." + tail)) for o in keys) == 1:
+                break
+        out[k] = tail
+    return out

@@ -207,3 +207,9 @@ def test_exponent_without_a_dot_is_a_number(tmp_path):
     assert load_scenario(str(path)).module_params["critic"].lr.start == 0.001
     s = load_scenario(str(path), ["agent.modules.critic.lr=2E-4"])
     assert s.module_params["critic"].lr.start == 0.0002
+
+
+def test_metric_series_names_unknown_metrics(tmp_path):
+    text = BASE + "figures:\n  - {kind: metric_series, metrics: [trial_steps, trial_step], xs: [1, 2]}\n"
+    assert problems(tmp_path, text) == [
+        "s.yaml:10:50: figures[0].metrics[1]: unknown metric 'trial_step'; did you mean 'trial_steps'?"]
