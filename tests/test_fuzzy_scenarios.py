@@ -37,3 +37,24 @@ def test_x_task_seeded_full(tmp_path):
     s = summary(tmp_path, "ch4_x_task_seeded.yaml", quick=False)
     failed = [e for e in s["expect"] if not e["pass"]]
     assert not failed, failed
+
+
+def test_pole_actor_from_rules_balances_at_once_where_the_gbf_learner_must_fail_first(tmp_path):
+    """ch5_pole_fuzzy_seeded --quick (3 runs, a 2,000-step criterion): the four pole rules alone
+    (learning off) balance every test trial to the 2,000-step cap while the zero-weight ASE, a coin
+    flip, drops the pole within tens of steps; trained, the seeded actor balances in its first
+    trial, ch5_pole_gbf's agent only after failing."""
+    cells = summary(tmp_path, "ch5_pole_fuzzy_seeded.yaml", quick=True)["cells"]
+    seeded, gbf = (c["metrics"] for c in cells)
+    assert seeded["alone"]["values"] == [2000.0] * 3
+    assert gbf["alone"]["mean"] < 100
+    assert seeded["trials_to_balance"]["values"] == [1.0] * 3
+    assert min(gbf["trials_to_balance"]["values"]) > 1
+
+
+@pytest.mark.slow
+def test_pole_fuzzy_seeded_full(tmp_path):
+    s = summary(tmp_path, "ch5_pole_fuzzy_seeded.yaml", quick=False)
+    assert s["expect"]
+    failed = [e for e in s["expect"] if not e["pass"]]
+    assert not failed, failed

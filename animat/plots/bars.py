@@ -6,14 +6,14 @@ from pathlib import Path
 
 import numpy as np
 
-from .curves import _save
+from .curves import _save, cell_label
 
 
 def bars(scenario, summary: dict, f, path: Path) -> None:
     import matplotlib.pyplot as plt
 
     groups = [("", summary["metrics"])] if not scenario.cells else [
-        (", ".join(f"{k.split('.')[-1]}={v}" for k, v in c["params"].items()), c["metrics"]) for c in summary["cells"]]
+        (cell_label(c["params"], scenario.spec.sweep), c["metrics"]) for c in summary["cells"]]
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
     width = 0.8 / (len(groups) + bool(f.reference))
     for g, (label, metrics) in enumerate(groups):

@@ -10,6 +10,21 @@ import numpy as np
 from ..metrics import stat
 
 
+
+def cell_label(params: dict, sweep: dict) -> str:
+    """A sweep cell's legend: ``axis=value`` per axis, the last part of the path as the name; a
+    mapping or list value (a whole module swept) is named by its place in the axis's list,
+    ``modules[1]``, since printing it would fill the figure."""
+    out = []
+    for k, v in params.items():
+        name = k.split(".")[-1]
+        if isinstance(v, (dict, list)):
+            values = sweep.get(k, [])
+            out.append(f"{name}[{values.index(v)}]" if v in values else name)
+        else:
+            out.append(f"{name}={v}")
+    return ", ".join(out)
+
 def _save(fig, path: Path) -> None:
     from ..runs import atomic_write
 
@@ -41,7 +56,7 @@ def learning_curve(scenario, merged: dict, f, path: Path) -> None:
         with np.errstate(all="ignore"):
             mean, sd = np.nanmean(grid, axis=0), np.nanstd(grid, axis=0)
         x = np.arange(1, len(mean) + 1)
-        label = ", ".join(f"{k.split('.')[-1]}={v}" for k, v in scenario.cells[c].items()) if scenario.cells else None
+        label = cell_label(scenario.cells[c], scenario.spec.sweep) if scenario.cells else None
         ax.plot(x, mean, label=label)
         ax.fill_between(x, mean - sd, mean + sd, alpha=0.2)
     ax.set_xlabel("trial")
@@ -117,7 +132,7 @@ def probe_curve(scenario, probes: dict, f, path: Path) -> None:
                     grid[i, index[run == r]] = value[run == r, comp]
                 with np.errstate(all="ignore"):
                     mean, sd = np.nanmean(grid, axis=0), np.nanstd(grid, axis=0)
-                label = ", ".join(f"{k.split('.')[-1]}={v}" for k, v in params.items())
+                label = cell_label(params, scenario.spec.sweep)
                 if value.shape[1] > 1:
                     label = f"{label} [{comp}]".strip()
                 x = np.arange(1, n + 1)

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .curves import _save
+from .curves import _save, cell_label
 
 
 def _rows(probes: dict, key: str, run: int, phase: int | None) -> dict[str, np.ndarray] | None:
@@ -92,7 +92,7 @@ def receptive_fields(scenario, probes: dict, f, path: Path) -> None:
                         ax.text(*c, f"{p:.2f}" if f.shade == "sigmoid" else f"{w_all[m]:.3g}", fontsize=7,
                                 ha="center", va="center")
                 ax.set_title(f"trial {int(cen['trial'][i]) + 1}"
-                             + (" — " + ", ".join(f"{a.split('.')[-1]}={v}" for a, v in params.items())
+                             + (" — " + cell_label(params, scenario.spec.sweep)
                                 if params else ""), fontsize=8)
             lo, hi = scenario.world_params.model_dump().get("low"), scenario.world_params.model_dump().get("high")
             if lo and hi:
@@ -124,6 +124,6 @@ def output_map(scenario, probes: dict, f, path: Path) -> None:
             ax.scatter(pts["value"][:, 0], pts["value"][:, 1], c=np.ravel(out["value"]), s=4, marker="s",
                        cmap="gray_r", vmin=0, vmax=1, lw=0)
         ax.set_aspect("equal")
-        ax.set_title(", ".join(f"{a.split('.')[-1]}={v}" for a, v in params.items()) or "output", fontsize=8)
+        ax.set_title(cell_label(params, scenario.spec.sweep) or "output", fontsize=8)
     fig.suptitle(f.title or f"{scenario.name}: output over the inputs (run {f.run})")
     _save(fig, path)

@@ -40,3 +40,11 @@ def test_short_names_tell_keys_apart():
     keys = ["agent.modules.code.init.rules", "agent.modules.out.init.rules", "agent.modules.out.lr"]
     assert _short_names(keys) == {"agent.modules.code.init.rules": "code.init.rules",
                                   "agent.modules.out.init.rules": "out.init.rules", "agent.modules.out.lr": "lr"}
+
+
+def test_cell_label_names_a_swept_mapping_by_its_place_in_the_sweep():
+    from animat.plots.curves import cell_label
+
+    a, b = {"acode": {"units": 4}}, {"acode": {"units": 16}}
+    sweep = {"agent.modules": [a, b], "agent.modules.critic.lr": [0.1, 0.2]}
+    assert cell_label({"agent.modules": b, "agent.modules.critic.lr": 0.2}, sweep) == "modules[1], lr=0.2"
