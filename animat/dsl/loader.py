@@ -110,9 +110,11 @@ def load_file(path: str) -> Document:
 def _build(loader: yaml.SafeLoader, node: yaml.Node, path: Path, doc: Document, problems: list) -> Any:
     doc.values[path] = _mark(doc.file, node)
     if isinstance(node, yaml.MappingNode):
-        explicit = sum(1 for k, _ in node.value if k.tag != "tag:yaml.org,2002:merge")
-        loader.flatten_mapping(node)  # YAML merge keys (<<) come first, explicit keys after
-        merged = len(node.value) - explicit
+        merged = getattr(node, "animat_merged", None)
+        if merged is None:  # an alias revisits the same node, already flattened: count it once
+            explicit = sum(1 for k, _ in node.value if k.tag != "tag:yaml.org,2002:merge")
+            loader.flatten_mapping(node)  # YAML merge keys (<<) come first, explicit keys after
+            merged = node.animat_merged = len(node.value) - explicit
         out: dict = {}
         from_merge: set = set()
         for i, (key_node, value_node) in enumerate(node.value):

@@ -213,3 +213,14 @@ def test_metric_series_names_unknown_metrics(tmp_path):
     text = BASE + "figures:\n  - {kind: metric_series, metrics: [trial_steps, trial_step], xs: [1, 2]}\n"
     assert problems(tmp_path, text) == [
         "s.yaml:10:50: figures[0].metrics[1]: unknown metric 'trial_step'; did you mean 'trial_steps'?"]
+
+
+def test_alias_of_a_mapping_with_a_merge_key(tmp_path):
+    # the alias revisits the node PyYAML has flattened in place; its keys are read once
+    from animat.dsl.loader import load_text
+
+    doc = load_text("a: &m {<<: {x: 1, y: 0}, y: 2}\nb: *m\n")
+    assert doc.data == {"a": {"x": 1, "y": 2}, "b": {"x": 1, "y": 2}}
+    with pytest.raises(ScenarioError) as info:
+        load_text("a: {<<: {x: 1}, y: 2, y: 3}\n")
+    assert [str(p) for p in info.value.problems] == ["<string>:1:23: a.y: duplicate key 'y'"]
