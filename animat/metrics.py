@@ -263,6 +263,32 @@ def stat(values: np.ndarray, name: str) -> float:
 # ----------------------------------------------------------------------------- expect
 
 
+def short_names(keys: list[str]) -> dict[str, str]:
+    """The shortest dotted suffix of each key that tells it from the others
+    (``agent.modules.code.init.rules`` and ``agent.modules.out.init.rules``: ``code.init.rules``, …)."""
+    out = {}
+    for k in keys:
+        parts = k.split(".")
+        tail = k
+        for n in range(1, len(parts) + 1):
+            tail = ".".join(parts[-n:])
+            if sum(o == tail or o.endswith("." + tail) for o in keys) == 1:
+                break
+        out[k] = tail
+    return out
+
+
+def where_text(where: dict, width: int = 40) -> str:
+    """A sweep cell's parameters for a table or a legend: short keys, each value cut to ``width``
+    characters (a swept mapping, e.g. a whole ``agent.modules``, would fill the line)."""
+    names = short_names(list(where))
+    out = []
+    for k, v in where.items():
+        text = str(v)
+        out.append(f"{names[k]}={text if len(text) <= width else text[:width - 1] + '…'}")
+    return ", ".join(out)
+
+
 def _compare(m: re.Match, x: float) -> bool:
     if m["op"]:
         n = float(m["num"])

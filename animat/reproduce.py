@@ -6,6 +6,7 @@ import re
 from pathlib import Path
 
 from .dsl import ScenarioError, load_scenario
+from .metrics import where_text
 from .runs import new_run_dir, run_scenario
 
 CHAPTER = re.compile(r"^ch(\d+)_")
@@ -68,7 +69,7 @@ def reproduce_table(folder: Path, chapter: int | None, quick: bool, out: Path, w
             failed += not ok
             rule = e["rule"] + (f" along {e['along'].split('.')[-1]}" if e.get("along") else "")
             if e.get("where"):
-                rule += " where " + ", ".join(f"{k.split('.')[-1]}={v}" for k, v in e["where"].items())
+                rule += " where " + where_text(e["where"])
             table.add_row(CHAPTER.match(path.name).group(1), scenario.name, e.get("thesis", ""), rule,
                           _observed(e), "[green]pass[/green]" if ok else "[red]FAIL[/red]")
         console.print(f"  {outcome.path}  ({outcome.elapsed:.1f} s)")

@@ -69,6 +69,8 @@ def _closing_table(outcome, quiet: bool) -> None:
     from rich.console import Console
     from rich.table import Table
 
+    from animat.metrics import where_text
+
     s = outcome.summary
     console = Console(stderr=False, soft_wrap=True)
     if not quiet and s["metrics"]:
@@ -83,7 +85,7 @@ def _closing_table(outcome, quiet: bool) -> None:
         for col in ("metric", "rule", "where", "observed", "verdict"):
             t.add_column(col)
         for e in s["expect"]:
-            where = ", ".join(f"{k.split('.')[-1]}={v}" for k, v in e.get("where", {}).items())
+            where = where_text(e.get("where", {}))
             t.add_row(e["metric"], e["rule"] + (f" along {e['along'].split('.')[-1]}" if e.get("along") else ""),
                       where, _fmt(e.get("observed")), "pass" if e["pass"] else "FAIL")
         console.print(t)

@@ -7,23 +7,24 @@ from pathlib import Path
 
 import numpy as np
 
-from ..metrics import stat
-
+from ..metrics import short_names, stat
 
 
 def cell_label(params: dict, sweep: dict) -> str:
-    """A sweep cell's legend: ``axis=value`` per axis, the last part of the path as the name; a
-    mapping or list value (a whole module swept) is named by its place in the axis's list,
-    ``modules[1]``, since printing it would fill the figure."""
+    """A sweep cell's legend: ``axis=value`` per axis, each axis by the shortest part of its path
+    that tells it from the others (``code.init.rules``, ``out.init.rules``); a mapping or list value
+    (a whole module swept) is named by its place in the axis's list, ``modules[1]``, since printing
+    it would fill the figure."""
+    names = short_names(list(params))
     out = []
     for k, v in params.items():
-        name = k.split(".")[-1]
         if isinstance(v, (dict, list)):
             values = sweep.get(k, [])
-            out.append(f"{name}[{values.index(v)}]" if v in values else name)
+            out.append(f"{names[k]}[{values.index(v)}]" if v in values else names[k])
         else:
-            out.append(f"{name}={v}")
+            out.append(f"{names[k]}={v}")
     return ", ".join(out)
+
 
 def _save(fig, path: Path) -> None:
     from ..runs import atomic_write
@@ -211,8 +212,7 @@ def metric_series(scenario, summary: dict, f, path: Path) -> None:
         pts = [(x, c["metrics"][m]) for x, m in zip(f.xs, f.metrics) if m in c["metrics"]]
         ys = [m["mean"] for _, m in pts]
         es = [(m["ci95"][1] - m["ci95"][0]) / 2 for _, m in pts]
-        names = _short_names(list(c["params"]))
-        label = ", ".join(f"{names[k]}={v}" for k, v in c["params"].items()) or None
+        label = cell_label(c["params"], scenario.spec.sweep) or None
         ax.errorbar([x for x, _ in pts], ys, yerr=es, marker="o", capsize=3, label=label)
     ax.set_xlabel(f.xlabel or "x")
     ax.set_ylabel(f.ylabel or "metric")
@@ -225,16 +225,3 @@ def metric_series(scenario, summary: dict, f, path: Path) -> None:
         ax.set_yscale("log")
     _save(fig, path)
 
-
-def _short_names(keys: list[str]) -> dict[str, str]:
-    """The shortest dotted suffix of each key that tells it from the others
-    (``agent.modules.code.init.rules`` and ``agent.modules.out.init.rules``: ``code.init.rules``, …)."""
-    out = {}
-    for k in keys:
-        parts = k.split(".")
-        for n in range(1, len(parts) + 1):
-            tail = ".".join(parts[-n:])
-            if sum(o.endswith(tail) and (o == tail or o.endswith("." + tail)) for o in keys) == 1:
-                break
-        out[k] = tail
-    return out

@@ -1,10 +1,13 @@
 """metric_series: several scalar metrics read as one curve, one line per sweep cell."""
 
+from types import SimpleNamespace
+
 import matplotlib
 import pytest
 
 from animat.dsl.schema import FigureSpec
-from animat.plots.curves import _short_names, metric_series
+from animat.metrics import short_names, where_text
+from animat.plots.curves import metric_series
 
 matplotlib.use("Agg")
 
@@ -24,7 +27,8 @@ def test_one_line_per_cell_at_the_given_xs(tmp_path):
     plt.Axes.errorbar = lambda self, x, y, **kw: drawn.append((list(x), list(y), kw["label"])) or real(
         self, x, y, **kw)
     try:
-        metric_series(type("S", (), {"name": "s"})(), summary, f, tmp_path / "m.png")
+        scenario = SimpleNamespace(name="s", spec=SimpleNamespace(sweep={"x.lr": [0.1, 0.2]}))
+        metric_series(scenario, summary, f, tmp_path / "m.png")
     finally:
         plt.Axes.errorbar = real
     assert drawn == [([0, 10, 40], [0.5, 0.7, 0.9], "lr=0.1"), ([0, 40], [0.4, 0.8], "lr=0.2")]
@@ -38,7 +42,7 @@ def test_needs_an_x_per_metric():
 
 def test_short_names_tell_keys_apart():
     keys = ["agent.modules.code.init.rules", "agent.modules.out.init.rules", "agent.modules.out.lr"]
-    assert _short_names(keys) == {"agent.modules.code.init.rules": "code.init.rules",
+    assert short_names(keys) == {"agent.modules.code.init.rules": "code.init.rules",
                                   "agent.modules.out.init.rules": "out.init.rules", "agent.modules.out.lr": "lr"}
 
 
@@ -48,3 +52,8 @@ def test_cell_label_names_a_swept_mapping_by_its_place_in_the_sweep():
     a, b = {"acode": {"units": 4}}, {"acode": {"units": 16}}
     sweep = {"agent.modules": [a, b], "agent.modules.critic.lr": [0.1, 0.2]}
     assert cell_label({"agent.modules": b, "agent.modules.critic.lr": 0.2}, sweep) == "modules[1], lr=0.2"
+
+
+def test_where_text_cuts_long_values():
+    assert where_text({"agent.modules": {"a": {"type": "gbf", "units": 16}}}, width=20) == (
+        "modules={'a': {'type': 'gbf…")
