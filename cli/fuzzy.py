@@ -117,14 +117,14 @@ def extract(
     except ExtractError as exc:
         typer.echo(str(exc), err=True)
         raise typer.Exit(2) from None
+    name = f"fuzzy-{module}-run{run}" + (f"-cell{cell}" if "cell_params" in meta else "") + ".yaml"
+    path = out or Path(run_dir) / name
+    text = yaml.safe_dump(extracted_data(rb, shapes, meta), sort_keys=False, allow_unicode=True,
+                          default_flow_style=None, width=120)
+    atomic_write(path, text)  # before printing: a closed pipe (| head) must not cost the file
     console = Console(soft_wrap=True)
     where = f", cell {cell}" if "cell_params" in meta else ""
     console.print(_rule_table(rb, f"{module}: one rule per unit (run {run}{where}, {meta['status']})", shapes))
     typer.echo("tilt°: angle of a field's major axis from the nearest axis; coupling: 1 − |H|/Π H_jj "
                "(0 = axis-aligned: the rule says all of it)")
-    name = f"fuzzy-{module}-run{run}" + (f"-cell{cell}" if "cell_params" in meta else "") + ".yaml"
-    path = out or Path(run_dir) / name
-    text = yaml.safe_dump(extracted_data(rb, shapes, meta), sort_keys=False, allow_unicode=True,
-                          default_flow_style=None, width=120)
-    atomic_write(path, text)
     typer.echo(f"written: {path}")
