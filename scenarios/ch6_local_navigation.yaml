@@ -129,8 +129,9 @@ figures:
   - {kind: response_map, input: eyes.depth, dims: [2, 0], ranges: [[0.0, 1.0], [0.0, 1.0]], fixed: [0.0, 1.0, 0.0],
      output: actor.mu, grid: 21, file: steering.png, labels: ["left depth (+45°) / range", "right depth (−45°) / range"],
      title: "Learned mean turn rate (rad/s, + = left) with the way ahead clear (run 0)"}
-quick:
-  runs: 2
+quick:                          # a smoke run: 20 training trials are too few for "a quarter", so the quick
+  runs: 2                       # claim is only that collisions fall (measured 0.74; full run 0.134)
+  expect.0.rule: "ratio < 1"
   schedule.phases.0.trials: 20
   schedule.phases.1.trials: 2
   schedule.max_steps: 150
