@@ -32,11 +32,7 @@ def test_x_task_from_rules_learns_where_random_centres_have_not_started(tmp_path
     assert seeded["score"]["mean"] > max(seeded["score_0"]["mean"], random["score"]["mean"] + 0.2)
 
 
-@pytest.mark.slow
-def test_x_task_seeded_full(tmp_path):
-    s = summary(tmp_path, "ch4_x_task_seeded.yaml", quick=False)
-    failed = [e for e in s["expect"] if not e["pass"]]
-    assert not failed, failed
+# the full ch4_x_task_seeded run is tests/test_ch4.py's (it runs every ch4_*.yaml)
 
 
 def test_pole_actor_from_rules_balances_at_once_where_the_gbf_learner_must_fail_first(tmp_path):
