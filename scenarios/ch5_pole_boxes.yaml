@@ -43,7 +43,10 @@ expect:   # what we measured on seed 1983 (10 runs, 200 trials at most): 8 of 10
 figures:
   - {kind: learning_curve, metric: trial_steps, file: balance-time.png,
      title: "BOXES + ASE/ACE: balance time per trial (mean ± sd over runs)"}
-quick:
-  runs: 2
+quick:                            # for the tests: 20 trials are far too few for 100,000 steps, so the quick
+  runs: 2                         # claim is a first trial of 100 steps (random pushing lasts about 20)
   schedule.trials: 20
   schedule.max_steps: 5000
+  metrics.0.criterion: 100
+  metrics.1.criterion: 100
+  expect.0.rule: "median <= 20"   # measured: trials 14 and 11

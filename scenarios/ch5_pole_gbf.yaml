@@ -89,10 +89,11 @@ figures:
      shade: signed, labels: ["x / 2.4 m", "ẋ / 1.5 m/s"], file: actor-fields-x.png,
      title: "actor units on (x, ẋ): 1-sd fields, shaded and labelled by the ASE weight (red pushes right)"}
   - {kind: response_map, input: world.state, dims: [2, 3], ranges: [[-0.2094, 0.2094], [-2.0, 2.0]],
-     output: actor.push, labels: ["θ (rad)", "θ̇ (rad/s)"], file: learned-force.png,
-     title: "learned push (1 = right) over (θ, θ̇), cart at rest at the centre (run 0)"}
+     output: actor.activation, labels: ["θ (rad)", "θ̇ (rad/s)"], file: learned-force.png,
+     title: "the ASE's w·φ over (θ, θ̇) — push right where > 0 — cart at rest at the centre (run 0)"}
 quick:                           # for the tests: 3 runs, a 2,000-step criterion
   runs: 3
+  expect.0.rule: "min >= 2000"     # every run balances for the shorter criterion (measured: after 8–16 trials)
   schedule.trials: 30
   schedule.max_steps: 2000
   schedule.stop.0.above: 1999

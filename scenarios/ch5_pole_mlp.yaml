@@ -63,6 +63,7 @@ figures:
      title: "P(push right) over (θ, θ̇), cart at rest at the centre (run 1)"}
 quick:                            # for the tests: a 2,000-step criterion
   runs: 4
+  expect.1.rule: "max >= 2000"      # 4 runs: runs 1 and 3 reach 2,000 steps (after 227 and 277 trials), 0 and 2 not
   schedule.trials: 400
   schedule.max_steps: 2000
   schedule.stop.0.above: 1999

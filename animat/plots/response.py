@@ -66,7 +66,10 @@ def response_map(scenario, run_dir: Path, f, path: Path) -> None:
 
     xs, ys, v = evaluate_grid(scenario, run_dir, f)
     fig, ax = plt.subplots(figsize=(5.2, 4.2))
-    im = ax.pcolormesh(xs, ys, v, shading="auto", cmap="coolwarm")
+    top = float(np.abs(v).max()) or 1.0
+    signed = v.min() < 0 < v.max()  # a diverging map centred on 0, so that white is the boundary
+    im = ax.pcolormesh(xs, ys, v, shading="auto", cmap="coolwarm",
+                       vmin=-top if signed else None, vmax=top if signed else None)
     fig.colorbar(im, ax=ax, label=f.output + (f"[{f.component}]" if f.component else ""))
     labels = f.labels or [f"{f.input}[{d}]" for d in f.dims]
     ax.set_xlabel(labels[0])

@@ -105,6 +105,7 @@ class ASE(Module):
     outputs: ClassVar = {
         "action": Out((), doc="y(t) ∈ {−1, +1}"),
         "push": Out((), doc="(y + 1)/2 ∈ {0, 1}: 1 pushes right (a force command ≥ 0.5)"),
+        "activation": Out((), doc="s = w·x, the sum the threshold (or the logistic) acts on, before noise"),
         "weights": Out(("n",), doc="the weights w"),
         "credit": Out(("n",), doc="c w, c = y (threshold) or push − ½ (logistic): ∂(c w·x)/∂x"),
     }
@@ -169,6 +170,7 @@ class ASE(Module):
         np.add(self.trace, ((1.0 - p.trace) * c)[:, None] * x_t, out=self.trace, where=rows)
         np.copyto(out["action"], y, where=active)
         np.copyto(out["push"], push, where=active)
+        np.copyto(out["activation"], self._s, where=active)
         np.copyto(out["credit"], c[:, None] * self.w, where=rows)
         self.has_prev |= active
         return out

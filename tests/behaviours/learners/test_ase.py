@@ -101,6 +101,7 @@ def test_deterministic_mode_drops_the_noise():
     mod.step({"features": phi, "error": np.zeros(4)}, step_context(4, deterministic=True))
     np.testing.assert_array_equal(mod.out["action"], [1.0, 1.0, 1.0, -1.0])  # f(s): s = 0.2, 0.5, 0, −1
     np.testing.assert_array_equal(mod.out["push"], [1.0, 1.0, 1.0, 0.0])
+    np.testing.assert_array_equal(mod.out["activation"], [0.2, 0.5, 0.0, -1.0])  # w·x, without the noise
     after = mod.rng.state_dict()
     for k in ("normal_pos", "gens"):  # no noise drawn
         assert np.array_equal(before[k], after[k])
