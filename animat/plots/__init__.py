@@ -32,34 +32,18 @@ def draw_figures(scenario, merged: dict, summary: dict, figdir: Path, probes: di
 
 
 def _draw(scenario, merged: dict, summary: dict, probes: dict, f, path: Path) -> None:
+    from .arena import trajectories
     from .bars import bars
-    from .curves import learning_curve, probe_curve, sweep_curve
+    from .curves import learning_curve, metric_series, probe_curve, sweep_curve
     from .fields import output_map, receptive_fields
     from .maze import maze_policy
+    from .response import response_map
 
-    if f.kind == "learning_curve":
-        learning_curve(scenario, merged, f, path)
-    elif f.kind == "sweep":
-        sweep_curve(scenario, summary, f, path)
-    elif f.kind == "bars":
-        bars(scenario, summary, f, path)
-    elif f.kind == "probe_curve":
-        probe_curve(scenario, probes, f, path)
-    elif f.kind == "maze_policy":
-        maze_policy(scenario, probes, f, path)
-    elif f.kind == "receptive_fields":
-        receptive_fields(scenario, probes, f, path)
-    elif f.kind == "metric_series":
-        from .curves import metric_series
-
-        metric_series(scenario, summary, f, path)
-    elif f.kind == "response_map":
-        from .response import response_map
-
-        response_map(scenario, path.parent.parent, f, path)
-    elif f.kind == "trajectories":
-        from .arena import trajectories
-
-        trajectories(scenario, probes, f, path)
-    else:
-        output_map(scenario, probes, f, path)
+    # each kind draws from what it needs: the per-trial table, the summary, the probes, or the run dir
+    data = {"learning_curve": (learning_curve, merged), "sweep": (sweep_curve, summary), "bars": (bars, summary),
+            "metric_series": (metric_series, summary), "probe_curve": (probe_curve, probes),
+            "maze_policy": (maze_policy, probes), "receptive_fields": (receptive_fields, probes),
+            "output_map": (output_map, probes), "trajectories": (trajectories, probes),
+            "response_map": (response_map, path.parent.parent)}
+    draw, source = data[f.kind]
+    draw(scenario, source, f, path)
