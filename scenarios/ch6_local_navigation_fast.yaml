@@ -125,12 +125,4 @@ figures:
   - {kind: response_map, input: eyes.depth, dims: [2, 0], ranges: [[0.0, 1.0], [0.0, 1.0]], fixed: [0.0, 1.0, 0.0],
      output: actor.mu, grid: 21, file: steering.png, labels: ["left depth (+45°) / range", "right depth (−45°) / range"],
      title: "Learned mean turn rate (rad/s, + = left) with the way ahead clear (run 0)"}
-quick:                          # a smoke run: a few short trials
-  schedule.phases.0.trials: 5
-  schedule.phases.1.trials: 1
-  schedule.max_steps: 100
-  record.0.trials: [0, 4]
-  record.1.trials: [0, 4]
-  figures.2.at: [0, 4]
-  metrics.7.first: 2
-  metrics.8.last: 2
+# no quick: block — this file is already the short version (--quick runs it as it is)
