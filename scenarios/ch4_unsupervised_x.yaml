@@ -42,5 +42,6 @@ expect:
 figures:
   - {kind: receptive_fields, centres: code.centres, info: code.info, points: world.x, phase: train, at: [5999],
      file: fields.png, title: "Four GBF units (top) and four adaptive-variance units (bottom) on an X (fig. 4.7)"}
-quick:
-  runs: 3
+quick:                                    # a smoke run: the GBF units still fit the X far better than the
+  runs: 3                                 # axis-aligned ones (measured ratio 15.4; 8.5 in full)
+  expect.0.rule: "ratio > 4"

@@ -64,9 +64,11 @@ figures:
      at: [499, 1999, 4999, 39999], file: fields.png, title: "X task: receptive fields and output probabilities (fig. 4.11)"}
   - {kind: output_map, points: world.x, output: out.action, phase: test, file: output-map.png,
      title: "X task: the most likely output on the test grid (fig. 4.12)"}
-quick:
-  runs: 2
-  sweep.agent.modules.code.units: [8]
+quick:                                    # a smoke run, 15,000 inputs: well above chance (0.514), not the
+  runs: 2                                 # full score (measured 0.742 and 0.743; 0.909 after 40,000 in full)
+  sweep.agent.modules.code.units: [7, 8]
+  expect.0.rule: "mean >= 0.65"
+  expect.1.rule: "mean >= 0.65"
   schedule.phases.0.trials: 15000         # and anneal over those
   agent.modules.code.lr_centre.over: 15000
   agent.modules.code.lr_shape.over: 15000
