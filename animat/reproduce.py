@@ -47,8 +47,8 @@ def reproduce_table(folder: Path, chapter: int | None, quick: bool, out: Path, w
         console.print(f"no thesis scenarios (ch*_*.yaml) in {folder}" + (f" for chapter {chapter}" if chapter else ""))
         return 2
     table = Table(title="animat reproduce" + (" --quick" if quick else ""), show_lines=True,
-                  caption=("--quick: the short runs of each scenario's quick: block (smoke runs for the tests); "
-                           "a claim they are too short to show fails — the full runs are the reproduction")
+                  caption=("--quick: the short runs of each scenario's quick: block (smoke runs for the tests), "
+                           "judged by the weaker claims those blocks state — the full runs are the reproduction")
                   if quick else None)
     for col in ("ch", "scenario", "claim (thesis / paper)", "rule", "ours", "verdict"):
         table.add_column(col, overflow="fold")
