@@ -93,7 +93,8 @@ figures:
   - {kind: learning_curve, metric: trial_steps, log: true, file: balance-time.png,
      title: "balance time per trial: modules[0] seeded, modules[1] ch5_pole_gbf (trials 1–3: learning off)"}
   - {kind: receptive_fields, centres: acode.centres, info: acode.info, weights: actor.weights, dims: [2, 3],
-     shade: signed, labels: ["θ / 0.2094 rad", "θ̇ / 2.01 rad/s"], phase: train, file: actor-fields-theta.png,
+     shade: signed, labels: ["θ / 0.2094 rad", "θ̇ / 2.01 rad/s"], ranges: [[-1.5, 1.5], [-1.5, 1.5]],
+     phase: train, file: actor-fields-theta.png,
      title: "actor units on (θ, θ̇) after training: rules (top) and ch5_pole_gbf (bottom), by ASE weight"}
   - {kind: response_map, input: world.state, dims: [2, 3], ranges: [[-0.2094, 0.2094], [-2.0, 2.0]],
      output: actor.push, labels: ["θ (rad)", "θ̇ (rad/s)"], file: learned-force.png,

@@ -223,7 +223,9 @@ class FigureSpec(Strict):
     input: str | None = Field(None, description="response_map: the port the grid replaces (world.state, a module's)")
     dims: list[int] = Field(default_factory=list, description="response_map: the two components of input swept; "
                             "receptive_fields: the two input dimensions to project on (default [0, 1])")
-    ranges: list[list[float]] = Field(default_factory=list, description="response_map: [low, high] of each")
+    ranges: list[list[float]] = Field(default_factory=list, description="response_map: [low, high] of each; "
+                                      "receptive_fields: the axes' [low, high] (default: the world's box, or the "
+                                      "fields ±2 sd)")
     fixed: list[float] = Field(default_factory=list, description="response_map: the other components (default 0)")
     grid: int = Field(41, ge=2, le=201, description="response_map: points along each axis")
     component: int = Field(0, ge=0, description="response_map: which component of output to draw")
@@ -242,6 +244,9 @@ class FigureSpec(Strict):
         if self.kind == "metric_series" and len(self.metrics) != len(self.xs):
             raise ValueError(f"a metric_series figure needs one x per metric ({len(self.metrics)} metrics, "
                              f"{len(self.xs)} xs)")
+        if self.kind == "receptive_fields" and self.ranges and (len(self.ranges) != 2
+                                                                or any(len(r) != 2 for r in self.ranges)):
+            raise ValueError("a receptive_fields figure's ranges are two [low, high] pairs")
         if self.kind == "response_map" and (len(self.dims) != 2 or len(self.ranges) != 2
                                             or any(len(r) != 2 for r in self.ranges)):
             raise ValueError("a response_map figure needs two dims and two [low, high] ranges")

@@ -95,7 +95,10 @@ def receptive_fields(scenario, probes: dict, f, path: Path) -> None:
                              + (" — " + cell_label(params, scenario.spec.sweep)
                                 if params else ""), fontsize=8)
             lo, hi = scenario.world_params.model_dump().get("low"), scenario.world_params.model_dump().get("high")
-            if lo and hi:
+            if f.ranges:  # the scenario's frame
+                ax.set_xlim(*f.ranges[0])
+                ax.set_ylim(*f.ranges[1])
+            elif lo and hi:
                 ax.set_xlim(lo[dims[0]], hi[dims[0]])
                 ax.set_ylim(lo[dims[1]], hi[dims[1]])
                 ax.set_aspect("equal")
