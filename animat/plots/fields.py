@@ -110,6 +110,7 @@ def receptive_fields(scenario, probes: dict, f, path: Path) -> None:
                 ax.set_xlabel(f.labels[0])
                 ax.set_ylabel(f.labels[1])
     fig.suptitle(f.title or f"{scenario.name}: receptive fields (run {f.run})")
+    fig.tight_layout()  # axis labels of one row clear the titles of the next
     _save(fig, path)
 
 
