@@ -38,6 +38,18 @@ def _load(file: Path, sets: list[str], quick: bool):
         _fail(exc)
 
 
+def _load_source(source: dict):
+    """The scenario a run directory was made from (its saved text, --set values and --quick)."""
+    from animat.dsl import ScenarioError
+    from animat.dsl.loader import load_text
+    from animat.dsl.validate import prepare
+
+    try:
+        return prepare(load_text(source["text"], source["file"]), source["sets"], source["quick"])
+    except ScenarioError as exc:
+        _fail(exc)
+
+
 def _grid_sets(grid: list[str]) -> list[str]:
     """``--grid path=v1,v2`` becomes ``--set sweep.path=[v1, v2]``."""
     out = []
@@ -121,9 +133,6 @@ def run(
     if view:
         _view(file, set_, quick)
     if resume is not None:
-        from animat.dsl import ScenarioError
-        from animat.dsl.loader import load_text
-        from animat.dsl.validate import prepare
         from animat.runs import resume_source
 
         try:
@@ -131,10 +140,7 @@ def run(
         except OSError as exc:
             typer.echo(f"{resume}: not a run directory ({exc.strerror})", err=True)
             raise typer.Exit(2) from None
-        try:
-            scenario = prepare(load_text(source["text"], source["file"]), source["sets"], source["quick"])
-        except ScenarioError as exc:
-            _fail(exc)
+        scenario = _load_source(source)
         _execute(scenario, source, None, resume, workers, source.get("batch") or batch, quiet, not no_figures)
     if file is None:
         typer.echo("give a scenario file (or --resume DIR)", err=True)
@@ -171,9 +177,6 @@ def replay(
     every: int = typer.Option(1, "--every", min=1, help="Draw every N-th recorded step."),
 ) -> None:
     """Render a recorded arena trial as an animation, headless (matplotlib)."""
-    from animat.dsl import ScenarioError
-    from animat.dsl.loader import load_text
-    from animat.dsl.validate import prepare
     from animat.plots.arena import replay as render
     from animat.runs import load_npz, resume_source
 
@@ -183,10 +186,7 @@ def replay(
     except OSError as exc:
         typer.echo(f"{run_dir}: not a run directory with probes.npz ({exc.strerror})", err=True)
         raise typer.Exit(2) from None
-    try:
-        scenario = prepare(load_text(source["text"], source["file"]), source["sets"], source["quick"])
-    except ScenarioError as exc:
-        _fail(exc)
+    scenario = _load_source(source)
     if scenario.world_cls.type_name != "arena":
         typer.echo(f"{run_dir}: replay draws an arena world; this run's world is "
                    f"'{scenario.world_cls.type_name}'", err=True)

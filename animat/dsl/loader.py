@@ -97,14 +97,18 @@ def load_text(text: str, file: str = "<string>") -> Document:
     return doc
 
 
-def load_file(path: str) -> Document:
-    """Read and parse a scenario file; a missing file is a located error too."""
+def read_file(path: str) -> str:
+    """A scenario (or rule) file's text; a file that cannot be read is a located error too."""
     try:
         with open(path, encoding="utf-8") as fh:
-            text = fh.read()
+            return fh.read()
     except OSError as exc:
         raise ScenarioError([Problem(str(path), 1, 1, "file", f"cannot read: {exc.strerror}")]) from None
-    return load_text(text, str(path))
+
+
+def load_file(path: str) -> Document:
+    """Read and parse a scenario file."""
+    return load_text(read_file(path), str(path))
 
 
 def _build(loader: yaml.SafeLoader, node: yaml.Node, path: Path, doc: Document, problems: list) -> Any:

@@ -43,7 +43,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from animat.dsl.errors import Problem, ScenarioError, suggest
-from animat.dsl.loader import Document, load_text
+from animat.dsl.loader import Document, load_text, read_file
 
 ANY = "any"  # the term of an input that a rule leaves out
 ANY_FACTOR = 10.0  # default width of 'any', in ranges
@@ -204,10 +204,9 @@ class RuleFileSpec(_Strict):
 def load_rules(path: str) -> RuleBase:
     """Read and check a rule file; raises :class:`RuleError` listing every problem."""
     try:
-        with open(path, encoding="utf-8") as fh:
-            text = fh.read()
-    except OSError as exc:
-        raise RuleError([Problem(str(path), 1, 1, "file", f"cannot read: {exc.strerror}")]) from None
+        text = read_file(path)
+    except ScenarioError as exc:
+        raise RuleError(exc.problems) from None
     return load_rules_text(text, str(path))
 
 
