@@ -11,6 +11,8 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
 
+from .tune import TuneSpec
+
 
 class Strict(BaseModel):
     model_config = ConfigDict(extra="forbid")
@@ -273,3 +275,5 @@ class ScenarioSpec(Strict):
     record: list[Annotated[RecordSpec, BeforeValidator(_record)]] = Field(default_factory=list)
     figures: list[FigureSpec] = Field(default_factory=list)
     quick: dict[str, Any] = Field(default_factory=dict, description="overrides for --quick runs")
+    tune: TuneSpec | None = Field(None, description="animat tune: a search space, objective and budget "
+                                  "(docs/tuning.md); animat run ignores it")
