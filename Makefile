@@ -25,8 +25,13 @@ test-all: $(STAMP)
 reproduce: $(STAMP)
 	$(BIN)/animat reproduce
 
+# engine against hand-written loops, raw pymunk and `import numpy`; each ends with RATIO lines (benchmarks/README.md)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/overhead.py
+	$(BIN)/python benchmarks/gbf_step.py
+	$(BIN)/python benchmarks/cartpole_throughput.py
+	$(BIN)/python benchmarks/arena_throughput.py
+	$(BIN)/python benchmarks/startup.py
 
 # animat's pole balancers against SB3's PPO/A2C/DQN on CartPole-v1 (issue 5); needs the extra bench
 # (stable-baselines3, torch==2.13.0 CPU). Options: make bench-sb3 BENCH_ARGS="--seeds 5 --budget 200000"

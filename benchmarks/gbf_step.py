@@ -22,7 +22,8 @@ in numpy: preallocated arrays, scalar learning rates, 2×2 determinants and inve
 closed form, only the outputs the network uses. A cross-check runs both from the same
 initial parameters (and the engine's own random numbers) for a few ticks first.
 
-Prints ratios; never fails on a slow machine.
+Times are CPU seconds (``time.process_time``). Prints ratios, ending with one ``RATIO`` line per
+batch size (the ratio of each interleaved pair of blocks); never fails on a slow machine.
 """
 
 from __future__ import annotations
@@ -31,10 +32,10 @@ import argparse
 import copy
 import cProfile
 import pstats
-import time
 from dataclasses import dataclass
 
 import numpy as np
+from ratios import cpu, ratio_line
 
 from animat.dsl import Scenario, load_scenario_text
 from animat.dsl.schedules import Schedule
@@ -249,24 +250,24 @@ def hand_from(sim: Simulation, p: Params) -> Hand:
 def engine_ticks(sim: Simulation, n: int) -> float:
     """Seconds for n engine ticks: the plan, then the prev() copies, as in the scheduler."""
     plan, ctx, pairs, copyto = sim.plan, sim.ctx, sim.prev_pairs, np.copyto
-    t0 = time.perf_counter()
+    t0 = cpu()
     for _ in range(n):
         for step, x in plan:
             step(x, ctx)
         for dst, src in pairs:
             copyto(dst, src)
-    return time.perf_counter() - t0
+    return cpu() - t0
 
 
 def hand_ticks(h: Hand, sim: Simulation, u: np.ndarray, rng: np.random.Generator, n: int) -> float:
     """Seconds for n hand ticks on the same inputs, drawing one uniform per row per tick."""
     out = sim.world.out
     x, r, done, step, draw = out["x"], out["reward"], out["done"], h.step, rng.random
-    t0 = time.perf_counter()
+    t0 = cpu()
     for _ in range(n):
         draw(out=u)
         step(x, r, done, u)
-    return time.perf_counter() - t0
+    return cpu() - t0
 
 
 def cross_check(scenario: Scenario, p: Params, B: int, ticks: int = 10) -> dict[str, float]:
@@ -290,8 +291,10 @@ def cross_check(scenario: Scenario, p: Params, B: int, ticks: int = 10) -> dict[
     return worst
 
 
-def time_both(scenario: Scenario, p: Params, B: int, ticks: int, repeats: int) -> tuple[float, float, bool]:
-    """Best µs per tick of each side over ``repeats`` interleaved blocks, after a warm-up."""
+def time_both(scenario: Scenario, p: Params, B: int, ticks: int,
+              repeats: int) -> tuple[float, float, bool, list[float]]:
+    """Best µs per tick of each side over ``repeats`` interleaved blocks, after a warm-up, and the
+    engine/hand ratio of each pair of blocks."""
     sim, u = build(scenario, B)
     h = hand_from(sim, p)
     rng = np.random.default_rng(1)
@@ -300,13 +303,16 @@ def time_both(scenario: Scenario, p: Params, B: int, ticks: int, repeats: int) -
     hand_ticks(h, sim, u, rng, warm)
     block = max(ticks // repeats, 1)
     e_best = h_best = np.inf
+    ratios = []
     for _ in range(repeats):
-        e_best = min(e_best, engine_ticks(sim, block) / block)
-        h_best = min(h_best, hand_ticks(h, sim, u, rng, block) / block)
+        e = engine_ticks(sim, block) / block
+        hs = hand_ticks(h, sim, u, rng, block) / block
+        e_best, h_best = min(e_best, e), min(h_best, hs)
+        ratios.append(e / hs)
     code = sim.modules["code"]
     finite = bool(np.isfinite(code.c).all() and np.isfinite(code.A).all() and np.isfinite(h.c).all()
                   and np.isfinite(h.A).all())
-    return 1e6 * e_best, 1e6 * h_best, finite
+    return 1e6 * e_best, 1e6 * h_best, finite, ratios
 
 
 def profile_engine(scenario: Scenario, B: int, ticks: int, top: int = 10) -> None:
@@ -338,13 +344,16 @@ def main() -> None:
               f"|Δcredit| = {w['credit']:.2g} (centres moved {w['centres moved']:.2g})")
 
     print(f"\n{'B':>5}{'engine µs/tick':>16}{'hand µs/tick':>14}{'ratio':>8}")
+    lines = []
     for B in args.batch:
-        e, h, finite = time_both(scenario, p, B, args.ticks, args.repeats)
+        e, h, finite, ratios = time_both(scenario, p, B, args.ticks, args.repeats)
         note = "" if finite else "   (non-finite parameters!)"
         print(f"{B:5d}{e:16.1f}{h:14.1f}{e / h:7.2f}x{note}")
+        lines.append(ratio_line(f"gbf_step_B{B}", ratios))
     if args.profile:
         print("\ncProfile of the engine tick, B = 10:")
         profile_engine(scenario, 10, args.ticks)
+    print("\n".join(lines))
 
 
 if __name__ == "__main__":

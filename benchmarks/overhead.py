@@ -15,7 +15,9 @@ same walks (taken from the engine's world after build), so their final weights m
 agree exactly. It also times the batched engine against one-run simulations of its first
 runs, one after another.
 
-Prints ratios; never fails on a slow machine. ``make bench`` runs it.
+Times are CPU seconds (``time.process_time``); engine and hand loop alternate over
+``--repeats`` repeats. Prints ratios, ending with a ``RATIO`` line; never fails on a slow
+machine. ``make bench`` runs it.
 """
 
 from __future__ import annotations
@@ -23,11 +25,11 @@ from __future__ import annotations
 import argparse
 import cProfile
 import pstats
-import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from ratios import cpu, ratio_line
 
 from animat.dsl import Scenario, load_scenario
 from animat.scheduler import Simulation
@@ -79,11 +81,11 @@ def params_of(scenario: Scenario) -> Params:
 
 def run_engine(scenario: Scenario, runs: np.ndarray) -> tuple[Result, Simulation, float]:
     """Build and run one Simulation; returns the result, the simulation and the build time."""
-    t0 = time.perf_counter()
+    t0 = cpu()
     sim = Simulation(scenario, runs)
-    t1 = time.perf_counter()
+    t1 = cpu()
     sim.run()
-    t2 = time.perf_counter()
+    t2 = cpu()
     res = Result(t2 - t1, sim.ticks, sim.modules["critic"].w.copy(), sim.trial_in_phase.copy())
     return res, sim, t1 - t0
 
@@ -97,7 +99,7 @@ def hand_loop(moves: np.ndarray, p: Params) -> Result:
     the current state, then end trials (set update, stop, reset; a reset row sits out
     the transition), then move the rest one step.
     """
-    t0 = time.perf_counter()
+    t0 = cpu()
     B, K, _ = moves.shape
     n, mid = p.states, (p.states + 1) // 2
     moves = np.pad(moves, ((0, 0), (0, 0), (0, 1)))  # a terminal row may gather at index L
@@ -148,7 +150,7 @@ def hand_loop(moves: np.ndarray, p: Params) -> Result:
         pos += moves[rows, walk, t] * advance
         t += advance
         ticks += 1
-    return Result(time.perf_counter() - t0, ticks, w[:, 1:-1].copy(), trials)
+    return Result(cpu() - t0, ticks, w[:, 1:-1].copy(), trials)
 
 
 def sequential(scenario: Scenario, runs: np.ndarray) -> Result:
@@ -193,6 +195,7 @@ def main() -> None:
     ap.add_argument("--runs", type=int, default=100, help="runs in the batch (B)")
     ap.add_argument("--lam", type=float, default=0.3, help="λ of the TD(λ) critic")
     ap.add_argument("--seq-runs", type=int, default=10, help="runs timed one Simulation each")
+    ap.add_argument("--repeats", type=int, default=3, help="timed repeats of engine and hand loop")
     ap.add_argument("--profile", action="store_true", help="cProfile the engine run (top 10)")
     args = ap.parse_args()
 
@@ -203,6 +206,12 @@ def main() -> None:
 
     engine, sim, build_s = run_engine(scenario, runs)
     hand = hand_loop(sim.world.moves, p)
+    ratios = [engine.seconds / hand.seconds]
+    for _ in range(args.repeats - 1):
+        e, _, _ = run_engine(scenario, runs)
+        h = hand_loop(sim.world.moves, p)
+        ratios.append(e.seconds / h.seconds)
+        engine, hand = min(engine, e, key=lambda r: r.seconds), min(hand, h, key=lambda r: r.seconds)
     n_seq = min(args.seq_runs, args.runs)
     seq = sequential(scenario, runs[:n_seq])
 
@@ -214,9 +223,11 @@ def main() -> None:
     print(f"cross-check batched vs sequential ({n_seq} runs): max |Δw| = {dws:.3g}, "
           f"trials equal: {bool(np.array_equal(engine.trials[:n_seq], seq.trials))}")
     print(f"trials per run: mean {engine.trials.mean():.0f}, max {engine.trials.max()}")
+    print(f"(best of {args.repeats} repeats per side, CPU seconds)")
     report(engine, build_s, hand, seq, n_seq, args.runs)
     if args.profile:
         profile_engine(scenario, runs)
+    print(ratio_line(f"overhead_random_walk_B{args.runs}", ratios))
 
 
 if __name__ == "__main__":
