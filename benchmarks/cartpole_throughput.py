@@ -176,8 +176,8 @@ def hand_loop(scenario: Scenario, runs: np.ndarray) -> Result:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=10, help="seeds (runs) batched together (default 10)")
-    ap.add_argument("--trials", type=int, default=40, help="trials per run (default 40)")
-    ap.add_argument("--max-steps", type=int, default=5000, help="steps per trial at most (default 5000)")
+    ap.add_argument("--trials", type=int, default=30, help="trials per run (default 30)")
+    ap.add_argument("--max-steps", type=int, default=4000, help="steps per trial at most (default 4000)")
     ap.add_argument("--repeats", type=int, default=3, help="timed repeats per side (default 3)")
     ap.add_argument("--batch", type=int, nargs="+", default=None,
                     help="batch sizes (default: --runs and 1); B = 1 runs the first run alone")
