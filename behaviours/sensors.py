@@ -112,12 +112,15 @@ class RangeFinder(Module):
         np.multiply(trig, R, out=self._ends[:, :, 1])
         self._ends += pose[:, None, :2]
         read, ends = self._read, self._ends
-        raycast = view.raycast
         rows = np.flatnonzero(active)
-        for b in rows:
-            x0, y0 = float(pose[b, 0]), float(pose[b, 1])
-            for j in range(len(self._angles)):
-                read[b, j] = R * raycast(b, x0, y0, float(ends[b, j, 0]), float(ends[b, j, 1]))
+        cast_rows = getattr(view, "raycast_rows", None)  # every ray of every row at once, where the view can
+        if cast_rows is not None:
+            read[rows] = R * cast_rows(rows, pose[rows, :2], ends[rows])
+        else:
+            for b in rows:
+                x0, y0 = float(pose[b, 0]), float(pose[b, 1])
+                for j in range(len(self._angles)):
+                    read[b, j] = R * view.raycast(b, x0, y0, float(ends[b, j, 0]), float(ends[b, j, 1]))
         if p.noise > 0.0:
             read += p.noise * self.rng.normal(read.shape[1], mask=active)
             np.clip(read, 0.0, R, out=read)

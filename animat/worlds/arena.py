@@ -378,6 +378,7 @@ class ArenaView:
         self.contact = _readonly(arena.out["contact"])
         self.contact_bearing = _readonly(arena.out["contact_bearing"])
         self.batch = arena.batch
+        self._rays = None  # animat.worlds.rays.StaticRays, on the first raycast_rows
 
     @property
     def params(self) -> ArenaParams:
@@ -416,6 +417,18 @@ class ArenaView:
         not the robot (``segment_query_first`` with a filter that skips the robot); 1.0 on a miss."""
         hit = self._arena.rows[row].space.segment_query_first((x0, y0), (x1, y1), 0.0, ROBOT_FILTER)
         return 1.0 if hit is None else hit.alpha
+
+    def raycast_rows(self, rows: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """:meth:`raycast` of many segments at once, from ``a[i]`` (n, 2) to each ``b[i, j]`` (n, N, 2) in
+        row ``rows[i]``: (n, N). Vectorised against the static shapes (:mod:`animat.worlds.rays`, which
+        gives pymunk's own answer); the robot is the only other shape and is skipped anyway."""
+        if self._rays is None:
+            from .rays import StaticRays  # numba's import (about 0.5 s) only where rays are cast
+
+            self._rays = StaticRays(self.batch)
+        for row in rows:
+            self._rays.load(row, self._arena.rows[row].space)  # a new space (a reset) is read again
+        return self._rays.cast(rows, a, b)
 
     def obstacles(self, row: int) -> list:
         """The obstacle specs (fixed and random) of ``row``'s current trial."""
