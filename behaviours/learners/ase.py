@@ -166,11 +166,17 @@ class ASE(Module):
             c = push - 0.5  # pole.c: e[box] += (1 − LAMBDAw)(y − 0.5), y ∈ {0, 1}
         # e ← δ e + (1 − δ) c x(t) on the active rows (eq. 3)
         rows = active[:, None]
-        np.multiply(self.trace, p.trace, out=self.trace, where=rows)
-        np.add(self.trace, ((1.0 - p.trace) * c)[:, None] * x_t, out=self.trace, where=rows)
-        np.copyto(out["action"], y, where=active)
-        np.copyto(out["push"], push, where=active)
-        np.copyto(out["activation"], self._s, where=active)
-        np.copyto(out["credit"], c[:, None] * self.w, where=rows)
+        if active.all():  # plain in-place operations: where= costs several times more
+            self.trace *= p.trace
+            self.trace += ((1.0 - p.trace) * c)[:, None] * x_t
+            out["action"][...], out["push"][...], out["activation"][...] = y, push, self._s
+            np.multiply(c[:, None], self.w, out=out["credit"])
+        else:
+            np.multiply(self.trace, p.trace, out=self.trace, where=rows)
+            np.add(self.trace, ((1.0 - p.trace) * c)[:, None] * x_t, out=self.trace, where=rows)
+            np.copyto(out["action"], y, where=active)
+            np.copyto(out["push"], push, where=active)
+            np.copyto(out["activation"], self._s, where=active)
+            np.copyto(out["credit"], c[:, None] * self.w, where=rows)
         self.has_prev |= active
         return out

@@ -184,9 +184,13 @@ class GaussianActor(Module):
             np.multiply(self.rng.normal(p.actions, mask=active), sig, out=y)  # rows outside active draw nothing
             y += mu
         rows = active[:, None]
-        np.copyto(out["mu"], mu, where=rows)
-        np.copyto(out["sigma"], sig, where=rows)
-        np.copyto(out["action"], y, where=rows)
+        every = bool(active.all())  # then plain in-place operations: where= costs several times more
+        if every:
+            out["mu"][...], out["sigma"][...], out["action"][...] = mu, sig, y
+        else:
+            np.copyto(out["mu"], mu, where=rows)
+            np.copyto(out["sigma"], sig, where=rows)
+            np.copyto(out["action"], y, where=rows)
         # eligibilities of y(t), accumulated into the traces of the active rows
         d = np.subtract(y, mu, out=self._d)  # y − μ
         g = np.multiply(d, d, out=self._g)
@@ -194,12 +198,19 @@ class GaussianActor(Module):
         g /= sig  # ((y − μ)² − σ²)/σ
         cube = active[:, None, None]
         for trace, coef in ((self.trace_mu, d), (self.trace_sigma, g)):
-            np.multiply(trace, p.trace, out=trace, where=cube)
             np.multiply(coef[:, :, None], phi[:, None, :], out=self._dw)
-            np.add(trace, self._dw, out=trace, where=cube)
+            if every:
+                trace *= p.trace
+                trace += self._dw
+            else:
+                np.multiply(trace, p.trace, out=trace, where=cube)
+                np.add(trace, self._dw, out=trace, where=cube)
         # credit = Σ_a W[a, :] (y_a − μ_a)/σ_a²
         d /= sig * sig
-        np.einsum("ban,ba->bn", self.w, d, out=self._credit)
-        np.copyto(out["credit"], self._credit, where=rows)
+        if every:
+            np.einsum("ban,ba->bn", self.w, d, out=out["credit"])
+        else:
+            np.einsum("ban,ba->bn", self.w, d, out=self._credit)
+            np.copyto(out["credit"], self._credit, where=rows)
         self.has_prev |= active
         return out

@@ -129,7 +129,11 @@ class TDCritic(Module):
         delta += r
         delta -= self.prev_value  # e_TD(t+1) = r(t+1) + γV(t|t+1) − V(t|t)   (eq. 2.3.8)
         delta *= live
-        np.copyto(out["td_error"], delta, where=active)
+        every = bool(active.all())  # then plain in-place operations: where= costs several times more
+        if every:
+            out["td_error"][...] = delta
+        else:
+            np.copyto(out["td_error"], delta, where=active)
         if ctx.learn and p.baseline is None:
             lr = self._lr.now(ctx)
             np.multiply(self.trace, (lr * delta)[:, None], out=self._dw)  # Δv = α e_TD ē(t)   (eq. 2.3.11)
@@ -140,15 +144,25 @@ class TDCritic(Module):
             else:
                 self.pending += self._dw
         # ē(t+1) = φ(t+1) + γλ ē(t)   (eq. 2.3.10); a terminal state leaves no trace
+        ending = done is not None and bool(done.any())
         grow = active if done is None else np.greater(active, done, out=self._grow)
-        rows = grow[:, None]
-        np.multiply(self.trace, self._decay, out=self.trace, where=rows)
-        np.add(self.trace, phi if self._gain == 1.0 else self._gain * phi, out=self.trace, where=rows)
-        if done is not None:
+        if every and not ending:
+            self.trace *= self._decay
+            self.trace += phi if self._gain == 1.0 else self._gain * phi
+        else:
+            rows = grow[:, None]
+            np.multiply(self.trace, self._decay, out=self.trace, where=rows)
+            np.add(self.trace, phi if self._gain == 1.0 else self._gain * phi, out=self.trace, where=rows)
+        if ending:
             np.copyto(self.trace, 0.0, where=(active & done)[:, None])
-        np.copyto(self.prev_value, v, where=active)
-        self.has_prev |= active
-        np.copyto(out["value"], v, where=active)
+        if every:
+            self.prev_value[...] = v
+            self.has_prev[...] = True
+            out["value"][...] = v
+        else:
+            np.copyto(self.prev_value, v, where=active)
+            self.has_prev |= active
+            np.copyto(out["value"], v, where=active)
         return out
 
     def end_trial(self, mask: np.ndarray, ctx) -> None:
