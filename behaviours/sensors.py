@@ -9,7 +9,8 @@ readings along a few directions ahead of it (the geometry here is ours,
 FACTS.md ch. 6 [ours]).
 
 - ``range_finder``: N rays cast from the robot's centre at fixed angles to its
-  heading by ``segment_query_first`` with a shape filter that skips the robot;
+  heading, all rows' rays in one call (the view's ``raycast_rows``: pymunk's
+  ``segment_query_first`` answer, skipping the robot, see animat/worlds/rays.py);
   reads the distance to the first shape, capped at ``range``; Gaussian noise;
   a ray may drop out (read ``range``, as a missed echo).
 - ``bumper``: the collision of the last transition, where on the body it was.
@@ -76,7 +77,7 @@ class RangeFinderParams(Params):
 
 @module("range_finder")
 class RangeFinder(Module):
-    """Depth readings along N rays from the robot's centre (``segment_query_first``, skipping the robot).
+    """Depth readings along N rays from the robot's centre (as ``segment_query_first``, skipping the robot).
 
     reading_j = min(range, distance to the first shape along heading + angle_j) + noise, clipped to
     [0, range]; with probability ``dropout`` a ray reads ``range``. ``depth`` is reading / range.

@@ -62,31 +62,15 @@ from animat.module import In, Module, Out, Params, StepContext, module
 
 MAX_TABLE = 1 << 20  # largest one-to-one table per run (8 MiB of float64); beyond it, ask for hash_size
 
-_K = np.uint64(0x9E3779B97F4A7C15)
-_M1 = np.uint64(0xBF58476D1CE4E5B9)
-_M2 = np.uint64(0x94D049BB133111EB)
-
-
-def _mix(z: np.ndarray) -> np.ndarray:
-    """splitmix64's finaliser, in place on a uint64 array (wrapping arithmetic)."""
-    z ^= z >> np.uint64(30)
-    z *= _M1
-    z ^= z >> np.uint64(27)
-    z *= _M2
-    z ^= z >> np.uint64(31)
-    return z
-
-
 def tile_hash(tiling: np.ndarray, coords: np.ndarray, size: int) -> np.ndarray:
     """The table index of tiles (``tiling`` (T,), ``coords`` (..., T, N) int): see the module docstring."""
-    with np.errstate(over="ignore"):
-        h = np.broadcast_to(tiling.astype(np.uint64), coords.shape[:-1]).copy()
-        for d in range(coords.shape[-1]):
-            h *= _K
-            h += coords[..., d].astype(np.uint64)
-            h += np.uint64(1)
-            _mix(h)
-    return (h % np.uint64(size)).astype(np.int64)
+    from .cmac_hash import hash_tiles  # numba's import (about 0.5 s) only where a hashed CMAC runs
+
+    c = np.ascontiguousarray(coords, np.int64)
+    flat = c.reshape(-1, *c.shape[-2:])
+    out = np.empty(flat.shape[:2], np.int64)
+    hash_tiles(np.broadcast_to(np.asarray(tiling, np.int64), flat.shape[1:2]).copy(), flat, size, out)
+    return out.reshape(coords.shape[:-1])
 
 
 def _per_dim(value: float | int | list, n: int) -> list:
