@@ -161,6 +161,9 @@ def main() -> None:
     B = 8
     runs = np.arange(B)
 
+    # untimed warm-up: numba's first call in a process (loading the cached ray caster and CMAC hash) costs
+    # about a second, once per process
+    timed_run(load(1, 5, a.rays), runs)
     ratios, plain, raw = [], np.inf, np.inf
     for _ in range(a.repeats):
         e, ticks, sim = timed_run(scenario, runs)
