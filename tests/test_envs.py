@@ -39,12 +39,113 @@ def _checker_warnings(env, **kw) -> set[str]:
 
 
 def test_env_checker_passes(gym, envs):
-    env = gym.make("animat/CartPole-v0")
-    ours = _checker_warnings(env.unwrapped)  # the render check too: no render modes are declared
+    env = gym.make("animat/CartPole-v0", render_mode="rgb_array")
+    ours = _checker_warnings(env.unwrapped)  # the render check too
     theirs = _checker_warnings(gym.make("CartPole-v1").unwrapped, skip_render_check=True)  # needs pygame
     # the only warnings are those CartPole-v1 itself gets: its velocity bounds are infinite
     assert ours <= theirs, ours - theirs
     assert all("infinity" in w for w in ours)
+
+
+OTHER_IDS = ("animat/GridMaze-v0", "animat/XTask-v0", "animat/FourArms-v0", "animat/ArenaGoal-v0")
+
+
+@pytest.mark.parametrize("env_id", OTHER_IDS)
+def test_every_registered_world_passes_the_env_checker(gym, envs, env_id):
+    assert set(envs.ENV_IDS) == {"animat/CartPole-v0", *OTHER_IDS}
+    env = gym.make(env_id, render_mode="rgb_array")
+    assert _checker_warnings(env.unwrapped) == set()  # not one warning, the render check included
+    assert "rgb_array" in env.metadata["render_modes"]
+
+
+@pytest.mark.parametrize("env_id", ("animat/CartPole-v0", *OTHER_IDS))
+def test_rgb_array_frames_show_the_state(gym, envs, env_id):
+    env = gym.make(env_id, render_mode="rgb_array")
+    env.reset(seed=2)
+    env.action_space.seed(2)
+    first = env.render()
+    assert first.dtype == np.uint8 and first.ndim == 3 and first.shape[2] == 3 and first.shape[0] > 100
+    assert len(np.unique(first.reshape(-1, 3), axis=0)) > 3  # a picture, not a blank
+    for _ in range(5):
+        _, _, term, trunc, _ = env.step(env.action_space.sample())
+        if term or trunc:
+            break
+    assert not np.array_equal(env.render(), first)  # the frame follows the state
+
+
+@pytest.mark.parametrize("env_id", OTHER_IDS)
+def test_seeded_resets_replay_the_same_episode(gym, envs, env_id):
+    def episode(seed: int) -> list:
+        env = gym.make(env_id)
+        obs, _ = env.reset(seed=seed)
+        env.action_space.seed(seed)
+        seen = [np.asarray(obs).tolist()]
+        for _ in range(20):
+            obs, r, term, trunc, _ = env.step(env.action_space.sample())
+            seen.append((np.asarray(obs).tolist(), r))
+            if term or trunc:
+                obs, _ = env.reset()
+                seen.append(np.asarray(obs).tolist())
+        return seen
+
+    assert episode(5) == episode(5)
+    if env_id != "animat/FourArms-v0":  # one context: every observation of the arms is 0
+        assert episode(5) != episode(6)
+
+
+def test_human_rendering_needs_pygame(gym, envs, monkeypatch):
+    if envs.HUMAN:
+        monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
+        env = gym.make("animat/GridMaze-v0", render_mode="human")
+        env.reset(seed=0)
+        assert env.step(1)[0] in env.observation_space and env.render() is None
+        env.close()
+    else:
+        assert envs.RENDER_MODES == ["rgb_array"]
+        with pytest.raises(ValueError, match=r"'human' needs pygame: pip install 'animat\[view\]'"):
+            envs.GridMazeEnv(render_mode="human")
+
+
+def test_maze_env_is_the_grid_maze_world(gym, envs):
+    env = gym.make("animat/GridMaze-v0")
+    assert env.spec.max_episode_steps == 1000  # the thesis's limit of a trial
+    assert env.reset(seed=0)[0] == 0  # the start A, top left
+    assert env.step(0)[:3] == (0, 0.0, False)  # north: no path, stays
+    assert env.step(1)[:3] == (1, 0.0, False)  # east
+    for a in (2, 2):  # south, south: (1, 1), (2, 1); the next south is the hazard (3, 1)
+        obs, r, term, _, _ = env.step(a)
+    assert (obs, r, term) == (13, 0.0, False)
+    obs, r, term, _, _ = env.step(2)
+    assert (obs, r, term) == (19, -1.0, False)  # entering a hazard is punished; the episode goes on
+
+
+def test_x_task_env_scores_one_output(gym, envs):
+    from animat.worlds.sampler import inside
+
+    env = gym.make("animat/XTask-v0")
+    env.reset(seed=3)
+    rewards = []
+    for _ in range(200):
+        x, _ = env.reset()
+        spec = env.unwrapped.world.params
+        target = bool(inside(spec.target, x[None].astype(float), np.zeros(2), np.ones(2))[0])
+        obs, r, term, trunc, _ = env.step(1)
+        assert term and not trunc and r == float(target)
+        np.testing.assert_array_equal(obs, x)
+        rewards.append(r)
+    assert 0.40 < np.mean(rewards) < 0.58  # the X covers 48.6% of the square
+
+
+def test_arena_env_drives_the_robot_to_its_goal(gym, envs):
+    env = gym.make("animat/ArenaGoal-v0", layout={"random": {"count": 0}})
+    obs, _ = env.reset(seed=1)
+    assert obs.shape == (5,) and np.all(obs[:3] <= 1.0)
+    for _ in range(400):  # steer at the goal: turn by its bearing, full speed ahead
+        bearing = float(obs[3])
+        obs, r, term, trunc, _ = env.step(np.array([1.0, np.clip(2 * bearing, -1, 1)], np.float32))
+        if term or trunc:
+            break
+    assert term and not trunc and 0.9 < r <= 1.0  # the goal's +1, less a little turning cost
 
 
 def test_registered_on_import(gym, envs):
@@ -55,9 +156,9 @@ def test_registered_on_import(gym, envs):
     assert env.action_space == gym.spaces.Discrete(2)
     v1 = gym.make("CartPole-v1")
     assert env.observation_space == v1.observation_space  # Gymnasium's bounds, float32
-    with warnings.catch_warnings(), pytest.raises(ValueError, match="no render modes"):
-        warnings.simplefilter("ignore")  # gymnasium.make warns first that "human" is not declared
-        gym.make("animat/CartPole-v0", render_mode="human")
+    with warnings.catch_warnings(), pytest.raises(ValueError, match="render_mode 'ansi' is not one of"):
+        warnings.simplefilter("ignore")  # gymnasium.make warns first that "ansi" is not declared
+        gym.make("animat/CartPole-v0", render_mode="ansi")
 
 
 def test_random_policy_episode(gym, envs):
@@ -256,8 +357,9 @@ def test_gymnasium_world_checkpoint_resumes(gym):
 
 
 def test_gymnasium_world_refuses_what_cannot_be_a_port(gym):
-    with pytest.raises(ScenarioError, match=r"world\.id: its observation space Discrete\(16\) is not a Box"):
-        load_scenario_text(LEARNER.replace("CartPole-v1", "FrozenLake-v1"))
+    with pytest.raises(ScenarioError, match=r"world\.id: its observation space Tuple\(.*\) is neither a Box nor "
+                       "Discrete"):
+        load_scenario_text(LEARNER.replace("CartPole-v1", "Blackjack-v1"))
     with pytest.raises(ScenarioError, match=r"world\.id: cannot make this Gymnasium environment: .*Nope"):
         load_scenario_text(LEARNER.replace("CartPole-v1", "Nope-v9"))
 

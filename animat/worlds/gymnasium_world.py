@@ -11,7 +11,9 @@ Description
     never on the batch it is in.
 
     Spaces become ports: a ``Box`` observation is the output ``obs`` (its shape,
-    as float); a ``Discrete(n)`` action is the command ``action`` (), an integer
+    as float); a ``Discrete(n)`` observation is ``obs`` () as an integer 0..n−1
+    (``start`` of the space subtracted) and ``onehot`` (n,), its one-hot code
+    (``animat/GridMaze-v0``: the cell); a ``Discrete(n)`` action is the command ``action`` (), an integer
     0..n−1 (rounded and clipped; ``start`` of the space is added), and a ``Box``
     action is the command ``action`` of the box's shape (float, clipped to the
     box). Other spaces are refused at validation.
@@ -25,6 +27,8 @@ Commands
 Outputs
     =========  =============  ===========================================================
     obs        (shape,) float  the observation (Box), as float64
+               () int          the observation (Discrete), 0..n−1
+    onehot     (n,) float      Discrete observations only: one-hot code of obs
     reward     float           the reward of the last ``step`` (or ``rewards``' value); 0 at the
                                start of a trial
     done       bool            Gymnasium's ``terminated``: the state is terminal
@@ -112,9 +116,12 @@ def _read_spaces(env_id: str, kwargs: dict) -> dict[str, Any]:
         obs, act = env.observation_space, env.action_space
     finally:
         env.close()
-    if not isinstance(obs, gym.spaces.Box):
-        raise ValueError(f"its observation space {obs} is not a Box (only Box observations become ports)")
-    info: dict[str, Any] = {"obs_shape": tuple(int(n) for n in obs.shape)}
+    if isinstance(obs, gym.spaces.Box):
+        info: dict[str, Any] = {"obs_shape": tuple(int(n) for n in obs.shape), "obs_n": None}
+    elif isinstance(obs, gym.spaces.Discrete):
+        info = {"obs_shape": (), "obs_n": int(obs.n), "obs_start": int(obs.start)}
+    else:
+        raise ValueError(f"its observation space {obs} is neither a Box nor Discrete")
     if isinstance(act, gym.spaces.Discrete):
         info.update(discrete=True, n=int(act.n), start=int(act.start), act_shape=())
     elif isinstance(act, gym.spaces.Box):
@@ -178,11 +185,17 @@ class GymnasiumWorld(World):
         else:
             action = In(_symbols("action", info["act_shape"]), np.float64, doc="a vector in the action box")
         self.inputs = {"action": action}
-        self.outputs = {**type(self).outputs, "obs": Out(obs, np.float64, "the observation")}
+        if info["obs_n"] is None:
+            self.outputs = {**type(self).outputs, "obs": Out(obs, np.float64, "the observation")}
+        else:
+            self.outputs = {**type(self).outputs, "obs": Out((), np.int64, f"the observation, 0..{info['obs_n'] - 1}"),
+                            "onehot": Out(("states",), np.float64, "one-hot code of obs")}
 
     def dims(self, in_shapes):
         info = self.info
         out = dict(zip(_symbols("obs", info["obs_shape"]), info["obs_shape"]))
+        if info["obs_n"] is not None:
+            out["states"] = info["obs_n"]
         if info["discrete"]:
             out["actions"] = info["n"]
         else:
@@ -221,7 +234,7 @@ class GymnasiumWorld(World):
             seed = None if self._seeded[b] else int(self._seeds[b])
             obs, _ = self.envs[b].reset(seed=seed)
             self._seeded[b] = True
-            out["obs"][b] = obs
+            self._observe(b, obs)
         out["reward"][mask] = 0.0
         out["done"][mask] = False
         out["truncated"][mask] = False
@@ -241,10 +254,19 @@ class GymnasiumWorld(World):
             obs, reward, terminated, truncated, _ = self.envs[b].step(int(a) if info["discrete"] else a)
             if override is not None:
                 reward = override.terminated if terminated else override.step
-            out["obs"][b] = obs
+            self._observe(b, obs)
             out["reward"][b] = float(reward)
             out["done"][b] = bool(terminated)
             out["truncated"][b] = bool(truncated)
+
+    def _observe(self, b: int, obs) -> None:
+        if self.info["obs_n"] is None:
+            self.out["obs"][b] = obs
+        else:
+            k = int(obs) - self.info["obs_start"]
+            self.out["obs"][b] = k
+            self.out["onehot"][b] = 0.0
+            self.out["onehot"][b, k] = 1.0
 
     # ------------------------------------------------------------------ checkpoints
 
