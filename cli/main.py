@@ -11,12 +11,13 @@ from pathlib import Path
 
 import typer
 
-from animat.cli import fuzzy
+from animat.cli import explain, fuzzy
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
                   help="Modular adaptive agents in YAML: run the experiments of Prescott (1993) and your own.")
 
 app.add_typer(fuzzy.app, name="fuzzy")  # animat fuzzy check | plot | extract (cli/fuzzy.py)
+app.command()(explain.explain)  # animat explain FILE [--run DIR --trial K --tick T] (cli/explain.py)
 
 SET_HELP = "Override a value: path.to.key=value (repeatable)."
 
