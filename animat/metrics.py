@@ -251,6 +251,16 @@ def stats(values: np.ndarray) -> dict[str, Any]:
             "values": [None if math.isnan(x) else float(x) for x in v]}
 
 
+def paired(values: np.ndarray, baseline: np.ndarray) -> dict[str, Any]:
+    """The paired difference ``values − baseline`` run by run (the same seeds on both sides), over the
+    runs where both are defined: :func:`stats` of the differences (mean, sd, t-based 95% interval, n)."""
+    a, b = np.asarray(values, float), np.asarray(baseline, float)
+    if a.shape != b.shape:
+        raise ValueError(f"paired values need the same runs on both sides ({len(a)} and {len(b)})")
+    d = a - b
+    return stats(d[~np.isnan(d)])
+
+
 def stat(values: np.ndarray, name: str) -> float:
     v = np.asarray(values, float)
     v = v[~np.isnan(v)]
@@ -312,7 +322,7 @@ def check(e: ExpectSpec, values: np.ndarray | None = None, cells: list | None = 
         num, den = stat(values, "mean"), stat(versus, "mean")
         x = num / den if den else float("nan")
         verdict.update(versus_metric=e.versus_metric, numerator=num, denominator=den, observed=x,
-                       **{"pass": bool(not math.isnan(x) and _compare(m, x))})
+                       paired=_brief(paired(values, versus)), **{"pass": bool(not math.isnan(x) and _compare(m, x))})
         return verdict
     if cells is None:
         x = stat(values, m["stat"])
@@ -369,19 +379,28 @@ def check(e: ExpectSpec, values: np.ndarray | None = None, cells: list | None = 
 
 def _ratio(e: ExpectSpec, m: re.Match, cells: list, verdict: dict) -> dict:
     """mean over the runs of the ``where`` cell divided by that of the ``versus`` cell."""
-    def pick(sel: dict) -> float | None:
+    def pick(sel: dict) -> np.ndarray | None:
         hits = [v for p, v in cells if all(_eq(p.get(k), w) for k, w in sel.items())]
-        return stat(hits[0], "mean") if len(hits) == 1 else None
+        return hits[0] if len(hits) == 1 else None
 
-    num, den = pick(e.where), pick(e.versus)
+    a, b = pick(e.where), pick(e.versus)
+    num = None if a is None else stat(a, "mean")
+    den = None if b is None else stat(b, "mean")
     verdict.update(where=e.where, versus=e.versus)
     if num is None or den is None or den == 0:
         verdict.update(observed=None, error="where: and versus: must each select one cell (and a non-zero mean)",
                        **{"pass": False})
         return verdict
     x = num / den
-    verdict.update(observed=x, numerator=num, denominator=den, **{"pass": _compare(m, x)})
+    # every cell runs the same seeds: run r of one cell pairs with run r of the other
+    verdict.update(observed=x, numerator=num, denominator=den, paired=_brief(paired(a, b)),
+                   **{"pass": _compare(m, x)})
     return verdict
+
+
+def _brief(s: dict[str, Any]) -> dict[str, Any]:
+    """A paired difference for summary.json: mean, sd, 95% interval and n (not every value)."""
+    return {k: s[k] for k in ("mean", "sd", "ci95", "n")}
 
 
 def _eq(a: Any, b: Any) -> bool:

@@ -8,6 +8,7 @@ from pathlib import Path
 from .dsl import ScenarioError, load_scenario
 from .metrics import where_text
 from .runs import new_run_dir, run_scenario
+from .summary_text import paired_text, rule_text
 
 CHAPTER = re.compile(r"^ch(\d+)_")
 # learners of one task drawn on one plot after a chapter is reproduced: (figure, metric, log, files)
@@ -50,7 +51,7 @@ def reproduce_table(folder: Path, chapter: int | None, quick: bool, out: Path, w
                   caption=("--quick: the short runs of each scenario's quick: block (smoke runs for the tests), "
                            "judged by the weaker claims those blocks state — the full runs are the reproduction")
                   if quick else None)
-    for col in ("ch", "scenario", "claim (thesis / paper)", "rule", "ours", "verdict"):
+    for col in ("ch", "scenario", "claim (thesis / paper)", "rule", "ours", "paired Δ per seed (95%)", "verdict"):
         table.add_column(col, overflow="fold")
     failed = 0
     done: dict[str, Path] = {}
@@ -70,11 +71,11 @@ def reproduce_table(folder: Path, chapter: int | None, quick: bool, out: Path, w
         for e in outcome.summary["expect"]:
             ok = e["pass"]
             failed += not ok
-            rule = e["rule"] + (f" along {e['along'].split('.')[-1]}" if e.get("along") else "")
+            rule = rule_text(e)
             if e.get("where"):
                 rule += " where " + where_text(e["where"])
             table.add_row(CHAPTER.match(path.name).group(1), scenario.name, e.get("thesis", ""), rule,
-                          _observed(e), "[green]pass[/green]" if ok else "[red]FAIL[/red]")
+                          _observed(e), paired_text(e), "[green]pass[/green]" if ok else "[red]FAIL[/red]")
         console.print(f"  {outcome.path}  ({outcome.elapsed:.1f} s)")
         done[path.name] = outcome.path
     console.print(table)

@@ -208,7 +208,7 @@ def finish(scenario: Scenario, jobs: list[Job], out: Path, status: str, figures:
     summary = summarise(scenario, merged, status)
     summary["elapsed_s"] = round(elapsed, 3)
     atomic_write(out / "summary.json", json.dumps(_clean(summary), indent=2))  # before any figure
-    if figures and merged:
+    if figures and merged and status != "interrupted":  # a resumed run draws them when complete
         from .plots import draw_figures
 
         summary["figures"] = draw_figures(scenario, merged, summary, out / "figures", probes)

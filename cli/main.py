@@ -6,6 +6,7 @@ Heavy imports (numpy, matplotlib) happen inside the commands so ``--help`` is fa
 
 from __future__ import annotations
 
+import shutil
 import sys
 from pathlib import Path
 
@@ -20,6 +21,20 @@ app.add_typer(fuzzy.app, name="fuzzy")  # animat fuzzy check | plot | extract (c
 app.command()(explain.explain)  # animat explain FILE [--run DIR --trial K --tick T] (cli/explain.py)
 
 SET_HELP = "Override a value: path.to.key=value (repeatable)."
+
+
+def _version(value: bool) -> None:
+    if value:
+        from importlib.metadata import version
+
+        typer.echo(f"animat {version('animat')}")
+        raise typer.Exit(0)
+
+
+@app.callback()
+def _root(version: bool = typer.Option(False, "--version", is_eager=True, callback=_version,
+                                       help="Print the version and exit.")) -> None:
+    """Modular adaptive agents in YAML: run the experiments of Prescott (1993) and your own."""
 
 
 def _fail(exc) -> None:
@@ -68,52 +83,45 @@ def _execute(scenario, source: dict, out_dir: Path | None, resume: Path | None, 
              quiet: bool, figures: bool) -> None:
     from animat.runs import new_run_dir, run_scenario
 
+    if resume is not None and _finished(resume):
+        typer.echo(f"{resume}: already complete; nothing to resume (results: {resume / 'summary.json'})")
+        raise typer.Exit(0)
     out = resume if resume else new_run_dir(scenario, out_dir or Path("runs"))
     if not quiet:
         typer.echo(f"{scenario.name}: {scenario.spec.about}".rstrip(": "))
         typer.echo(f"run directory: {out}")
     outcome = run_scenario(scenario, source, out, workers=workers, batch=batch, progress=not quiet,
                            figures=figures)
-    _closing_table(outcome, quiet)
+    from animat.cli.closing import closing_text
+
+    closing_text(outcome, quiet)
     raise typer.Exit(outcome.exit_code)
 
 
-def _closing_table(outcome, quiet: bool) -> None:
-    from rich.console import Console
-    from rich.table import Table
+def _finished(run_dir: Path) -> bool:
+    """A run directory whose summary says it is complete (every job's part written)."""
+    import json
 
-    from animat.metrics import where_text
-
-    s = outcome.summary
-    console = Console(stderr=False, soft_wrap=True)
-    if not quiet and s["metrics"]:
-        t = Table(title=f"{s['scenario']} — {s['runs']} runs, {outcome.elapsed:.1f} s")
-        for col in ("metric", "mean", "sd", "95% interval"):
-            t.add_column(col)
-        for name, m in s["metrics"].items():
-            t.add_row(name, f"{m['mean']:.4g}", f"{m['sd']:.3g}", f"[{m['ci95'][0]:.4g}, {m['ci95'][1]:.4g}]")
-        console.print(t)
-    if s["expect"]:
-        t = Table(title="expect")
-        for col in ("metric", "rule", "where", "observed", "verdict"):
-            t.add_column(col)
-        for e in s["expect"]:
-            where = where_text(e.get("where", {}))
-            t.add_row(e["metric"], e["rule"] + (f" along {e['along'].split('.')[-1]}" if e.get("along") else ""),
-                      where, _fmt(e.get("observed")), "pass" if e["pass"] else "FAIL")
-        console.print(t)
-    if outcome.status == "interrupted":
-        console.print(f"interrupted: resume with  animat run --resume {outcome.path}")
-    elif not quiet:
-        console.print(f"results: {outcome.path}")
+    try:
+        return json.loads((run_dir / "summary.json").read_text()).get("status") == "complete"
+    except (OSError, ValueError, AttributeError):
+        return False
 
 
-def _fmt(x) -> str:
-    if isinstance(x, float):
-        return f"{x:.4g}"
-    if isinstance(x, list):
-        return "[" + ", ".join(_fmt(v) for v in x) + "]"
-    return "—" if x is None else str(x)
+def _resume_conflicts(file, sets, quick, out, batch, recorded_batch) -> list[str]:
+    """What ``--resume`` cannot honour: it continues the checkpoints of the scenario as it was started."""
+    why = []
+    if file is not None:
+        why.append(f"a scenario file ({file}): the run directory holds its own scenario")
+    if sets:
+        why.append(f"--set {' '.join(sets)}: the checkpoints hold the state of the scenario as it was run")
+    if quick:
+        why.append("--quick: whether the run is quick was fixed when it started")
+    if out is not None:
+        why.append("--out: the results go into the run directory being resumed")
+    if batch is not None and batch != recorded_batch:
+        why.append(f"--batch {batch}: the jobs were planned with --batch {recorded_batch or 'all runs'}")
+    return why
 
 
 @app.command()
@@ -121,11 +129,13 @@ def run(
     file: Path | None = typer.Argument(None, help="Scenario YAML file."),
     set_: list[str] = typer.Option([], "--set", help=SET_HELP),
     out: Path | None = typer.Option(None, "--out", help="Parent of the run directory (default runs/)."),
-    resume: Path | None = typer.Option(None, "--resume", help="Continue an interrupted run directory."),
+    resume: Path | None = typer.Option(None, "--resume", help="Continue an interrupted run directory (as it was "
+                                       "started: no FILE, --set, --quick or --out)."),
     workers: int | None = typer.Option(None, "--workers", min=1, help="Worker processes for sweeps."),
     batch: int | None = typer.Option(None, "--batch", min=1, help="Runs per batch (default: all)."),
     quick: bool = typer.Option(False, "--quick", help="Apply the scenario's quick: overrides."),
-    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar or metrics table."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar or metrics table: print the run "
+                               "directory (and the expect verdicts)."),
     no_figures: bool = typer.Option(False, "--no-figures", help="Skip drawing figures."),
     view: bool = typer.Option(False, "--view", help="Watch run 0 of an arena scenario live in a pygame window "
                               "(the 'view' extra); writes nothing."),
@@ -141,6 +151,13 @@ def run(
         except OSError as exc:
             typer.echo(f"{resume}: not a run directory ({exc.strerror})", err=True)
             raise typer.Exit(2) from None
+        why = _resume_conflicts(file, set_, quick, out, batch, source.get("batch"))
+        if why:
+            for w in why:
+                typer.echo(f"--resume cannot honour {w}", err=True)
+            typer.echo("--resume continues a run as it was started (it honours --workers, --quiet and "
+                       "--no-figures); to change the scenario, start a new run", err=True)
+            raise typer.Exit(2)
         scenario = _load_source(source)
         _execute(scenario, source, None, resume, workers, source.get("batch") or batch, quiet, not no_figures)
     if file is None:
@@ -246,11 +263,19 @@ def modules() -> None:
     from animat.module import MODULES, WORLDS, load_builtins
 
     load_builtins()
+    width = shutil.get_terminal_size((100, 24)).columns
     for title, table in (("worlds", WORLDS), ("modules", MODULES)):
         typer.echo(f"{title}:")
         for name, cls in sorted(table.items()):
-            doc = (cls.__doc__ or "").strip().splitlines()
-            typer.echo(f"  {name:<18} {doc[0] if doc else ''}")
+            typer.echo(f"  {name:<18} {_summary_line(cls.__doc__, width - 21)}")
+
+
+def _summary_line(doc: str | None, width: int) -> str:
+    """A docstring's first paragraph on one line, shortened at a word (never mid-word) to ``width``."""
+    import textwrap
+
+    para = " ".join(" ".join((doc or "").strip().split("\n\n")[0].split()).split())
+    return textwrap.shorten(para, width=max(width, 30), placeholder=" …")
 
 
 @app.command()
@@ -324,34 +349,73 @@ def compare(
     metric: str = typer.Option("trial_steps", "--metric", help="A per-trial column of metrics.csv."),
     log: bool = typer.Option(False, "--log", help="A logarithmic y axis (balance times)."),
     out: Path = typer.Option(Path("compare.png"), "-o", "--out", help="The figure file (PNG)."),
-    label: list[str] = typer.Option([], "--label", help="A legend label per DIR (default: the scenario name)."),
+    label: list[str] = typer.Option([], "--label", help="A legend label per DIR (default: the scenario name, and "
+                                    "what differs where two share it)."),
     phase: str | None = typer.Option(None, "--phase", help="Only trials of this phase."),
 ) -> None:
-    """Draw one learning curve per run directory on one plot (e.g. each pole-balancing learner)."""
+    """Draw one learning curve per run directory on one plot, and print each metric's paired
+    difference per seed (every later DIR against the first) with its 95% interval."""
     import json
 
     import matplotlib
 
     matplotlib.use("Agg")
+    from animat.compare import run_labels
     from animat.plots.curves import compare_curves, read_metrics_csv
 
     if label and len(label) != len(run_dirs):
         typer.echo(f"--label: {len(run_dirs)} labels expected (one per DIR), got {len(label)}", err=True)
         raise typer.Exit(2)
-    series = []
-    for i, d in enumerate(run_dirs):
+    tables, summaries = [], []
+    for d in run_dirs:
         try:
-            name = label[i] if label else json.loads((d / "summary.json").read_text())["scenario"]
-            series.append((name, read_metrics_csv(d)))
-        except (OSError, ValueError, KeyError) as exc:
+            summary = json.loads((d / "summary.json").read_text())
+            if not isinstance(summary, dict) or "scenario" not in summary:
+                raise ValueError("summary.json names no scenario")
+            summaries.append(summary)
+            tables.append(read_metrics_csv(d))
+        except (OSError, ValueError, KeyError, TypeError) as exc:
             typer.echo(f"{d}: not a finished run directory ({exc})", err=True)
             raise typer.Exit(2) from None
+    names = label or run_labels(run_dirs, [s["scenario"] for s in summaries])
     try:
-        compare_curves(series, metric, out, log=log, phase=phase)
+        compare_curves(list(zip(names, tables)), metric, out, log=log, phase=phase)
     except KeyError as exc:
         typer.echo(str(exc.args[0]), err=True)
         raise typer.Exit(2) from None
+    _paired_text(names, summaries)
     typer.echo(str(out))
+
+
+def _paired_text(names: list[str], summaries: list[dict]) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    from animat.compare import paired_table
+    from animat.summary_text import interval_text, num
+
+    console = Console(soft_wrap=True)
+    sweeps = [n for n, s in zip(names, summaries) if s.get("cells")]
+    if sweeps:
+        console.print(f"paired differences: {', '.join(sweeps)} {'is a sweep' if len(sweeps) == 1 else 'are sweeps'}"
+                      " (compare them within the run: its expect ratio claims give paired differences)")
+        return
+    rows, note = paired_table(summaries)
+    if not rows:
+        return
+    t = Table(title=f"paired by seed: each run against {names[0]}" if note is None else "means (not paired)")
+    for col in ("metric", "run", names[0], "run's mean", *(["Δ per seed (run − first)", "95% interval", "n"]
+                                                           if note is None else [])):
+        t.add_column(col)
+    for r in rows:
+        cells = [r["metric"], names[r["versus"]], num(r["mean_a"]), num(r["mean_b"])]
+        if r["paired"] is not None:
+            p = r["paired"]
+            cells += [num(p["mean"]), interval_text(p), str(p["n"])]
+        t.add_row(*cells)
+    console.print(t)
+    if note:
+        console.print(note)
 
 
 def main() -> None:

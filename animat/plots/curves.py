@@ -188,7 +188,7 @@ def compare_curves(series: list[tuple[str, dict[str, np.ndarray]]], metric: str,
             grid[i, : len(v)] = v
             grid[i, len(v):] = v[-1]
         x = np.arange(1, n + 1)
-        line, = ax.plot(x, np.median(grid, axis=0), label=f"{label} ({len(runs)} runs)")
+        line, = ax.plot(x, np.median(grid, axis=0), label=f"{label} ({len(runs)} run{'' if len(runs) == 1 else 's'})")
         lo, hi = np.percentile(grid, [25, 75], axis=0)
         ax.fill_between(x, lo, hi, color=line.get_color(), alpha=0.2, lw=0)
     ax.set_xlabel("trial")

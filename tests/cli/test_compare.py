@@ -54,3 +54,45 @@ def test_errors_are_one_line(tmp_path):
     r = CliRunner().invoke(app, ["compare", str(tmp_path), "-o", str(tmp_path / "c.png")])
     assert r.exit_code == 2
     assert r.output.startswith(f"{tmp_path}: not a finished run directory")
+
+
+SAME = WALK.replace("name: walk-{lam}", "name: walk").replace("seed: 3", "seed: {seed}").replace("runs: 2", "runs: 4")
+
+
+def _same(tmp_path, lam, seed=3):
+    path = tmp_path / f"s{lam}-{seed}.yaml"
+    path.write_text(SAME.format(lam=lam, seed=seed))
+    r = CliRunner().invoke(app, ["run", str(path), "--out", str(tmp_path / f"runs{lam}-{seed}"), "-q",
+                                 "--no-figures"])
+    assert r.exit_code == 0, r.output
+    return next((tmp_path / f"runs{lam}-{seed}" / "walk").iterdir())
+
+
+def test_two_runs_of_one_scenario_are_labelled_by_what_differs(tmp_path):
+    from animat.compare import run_labels
+
+    a, b = _same(tmp_path, 0.0), _same(tmp_path, 0.9)
+    assert run_labels([a, b], ["walk", "walk"]) == ["walk (lam=0.0)", "walk (lam=0.9)"]
+    r = CliRunner().invoke(app, ["compare", str(a), str(b), "-o", str(tmp_path / "c.png")], env={"COLUMNS": "200"})
+    assert r.exit_code == 0, r.output
+    assert "paired by seed: each run against walk (lam=0.0)" in r.output
+
+
+def test_compare_reports_paired_differences_per_seed(tmp_path):
+    import json
+
+    a, b = _same(tmp_path, 0.0), _same(tmp_path, 0.9)
+    r = CliRunner().invoke(app, ["compare", str(a), str(b), "-o", str(tmp_path / "c.png")], env={"COLUMNS": "200"})
+    va = np.array(json.loads((a / "summary.json").read_text())["metrics"]["trial_return"]["values"])
+    vb = np.array(json.loads((b / "summary.json").read_text())["metrics"]["trial_return"]["values"])
+    d = vb - va  # run r against run r: the same seed
+    half = 3.182 * d.std(ddof=1) / 2  # t(3), n = 4
+    row = next(ln for ln in r.output.splitlines() if ln.startswith("│ trial_return"))
+    cells = [c.strip() for c in row.strip("│").split("│")]
+    assert cells[1:] == ["walk (lam=0.9)", f"{va.mean():.4g}", f"{vb.mean():.4g}", f"{d.mean():.4g}",
+                         f"[{d.mean() - half:.4g}, {d.mean() + half:.4g}]", "4"]
+    other = _same(tmp_path, 0.9, seed=4)  # other seeds: nothing to pair
+    r = CliRunner().invoke(app, ["compare", str(a), str(other), "-o", str(tmp_path / "c.png")],
+                           env={"COLUMNS": "200"})
+    assert r.exit_code == 0 and "means (not paired)" in r.output
+    assert "not paired: the runs do not share their seeds" in r.output

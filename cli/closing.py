@@ -1,0 +1,109 @@
+"""What ``animat run`` and ``animat sweep`` print when a run ends (or is interrupted).
+
+- complete: the metrics (mean, sd, 95% interval; "n too small" below 3 runs), or for a sweep
+  without ``expect:`` one row per cell and metric (mean ± the interval's half-width), then the
+  ``expect`` verdicts; a ratio claim names what it is against and the paired difference per seed;
+- interrupted: "interrupted" first, the metrics of the trials run so far marked partial, no claim
+  judged, and the command that resumes the run;
+- ``--quiet``: only the expect verdicts (a claim that fails must be seen) and the run directory.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from animat.metrics import short_names, where_text
+from animat.summary_text import interval_text, mean_pm, num, paired_text, rule_text, runs_text, sd_text
+
+
+def partial_trials(s: dict) -> int:
+    """Trials run so far (the ``trials`` metric counts them per run), over every cell."""
+    blocks = [c.get("metrics", {}) for c in s.get("cells") or []] or [s.get("metrics", {})]
+    total = 0
+    for ms in blocks:
+        vals = (ms.get("trials") or {}).get("values") or []
+        total += int(sum(v for v in vals if v is not None and not math.isnan(v)))
+    return total
+
+
+def closing_text(outcome, quiet: bool) -> None:
+    """Print the end of a run (see the module docstring)."""
+    from rich.console import Console
+    from rich.table import Table
+
+    s = outcome.summary
+    console = Console(stderr=False, soft_wrap=True)
+    if outcome.status == "interrupted":
+        console.print(f"interrupted after {outcome.elapsed:.1f} s: {partial_trials(s)} trials run; "
+                      "the numbers below are partial and no claim is judged")
+        if not quiet:
+            _metrics(console, Table, s, partial=True)
+        console.print(f"resume with  animat run --resume {outcome.path}")
+        return
+    if not quiet:
+        _metrics(console, Table, s, partial=False)
+    if s["expect"]:
+        _verdicts(console, Table, s["expect"])
+    if outcome.status not in ("complete", "interrupted"):
+        console.print(f"status: {outcome.status} (see {outcome.path / 'summary.json'})")
+    console.print(f"results: {outcome.path}" if not quiet else str(outcome.path))
+
+
+def _metrics(console, Table, s: dict, partial: bool) -> None:
+    tag = " — partial (interrupted)" if partial else ""
+    elapsed = s.get("elapsed_s")
+    took = f", {elapsed:.1f} s" if isinstance(elapsed, (int, float)) else ""
+    title = f"{s['scenario']} — {runs_text(s['runs'])}{took}{tag}"
+    if s["metrics"]:
+        t = Table(title=title)
+        for col in ("metric", "mean", "sd", "95% interval", "n"):
+            t.add_column(col)
+        for name, m in s["metrics"].items():
+            t.add_row(name, num(m["mean"]), sd_text(m), interval_text(m), str(m.get("n", "")))
+        console.print(t)
+    elif s.get("cells") and (partial or not s["expect"]):
+        _cells(console, Table, s, title)
+
+
+def _cells(console, Table, s: dict, title: str) -> None:
+    """One row per sweep cell and metric: the cell's params, then mean ± the 95% interval's half-width."""
+    cells = s["cells"]
+    axes = list(dict.fromkeys(a for c in cells for a in c.get("params", {})))
+    short = short_names(axes)
+    t = Table(title=f"{title}: {len(cells)} cells (mean ± 95% interval over runs)")
+    t.add_column("cell", justify="right")
+    for a in axes:
+        t.add_column(short[a])
+    t.add_column("metric")
+    t.add_column("mean ± interval")
+    t.add_column("n", justify="right")
+    for i, c in enumerate(cells):
+        ms = c.get("metrics") or {}
+        params = [_short_value(c.get("params", {}).get(a)) for a in axes]
+        if not ms:
+            t.add_row(str(i), *params, "—", "not run", "0")
+        for j, (name, m) in enumerate(ms.items()):
+            first = j == 0
+            t.add_row(str(i) if first else "", *(params if first else [""] * len(axes)), name, mean_pm(m),
+                      str(m.get("n", "")), end_section=j == len(ms) - 1)
+    console.print(t)
+
+
+def _short_value(v: Any, width: int = 30) -> str:
+    text = str(v)  # a swept value as written: 0.0 stays 0.0
+    return text if len(text) <= width else text[:width - 1] + "…"
+
+
+def _verdicts(console, Table, expect: list[dict]) -> None:
+    t = Table(title="expect")
+    show_paired = any(e.get("paired") for e in expect)
+    for col in ("metric", "rule", "where", "observed", *(["paired Δ per seed (95%)"] if show_paired else []),
+                "verdict"):
+        t.add_column(col)
+    for e in expect:
+        row = [e["metric"], rule_text(e), where_text(e.get("where", {})), num(e.get("observed"))]
+        if show_paired:
+            row.append(paired_text(e))
+        t.add_row(*row, "pass" if e["pass"] else "FAIL")
+    console.print(t)
