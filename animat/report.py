@@ -20,7 +20,7 @@ from typing import Any
 
 import yaml
 
-from .runs import atomic_write
+from .rundir import atomic_write
 
 CSS = """
 body { font: 15px/1.45 system-ui, -apple-system, "Segoe UI", sans-serif; color: #222;

@@ -1,18 +1,8 @@
-"""The run directory: jobs, atomic writes, checkpoints, resume, summary.
+"""Running a scenario into its run directory: jobs, checkpoints, resume, summary.
 
-``runs/<name>/<UTC time>-<short hash>/`` holds::
-
-    scenario.yaml    the resolved scenario (every default filled in)
-    source.yaml      the file as given, and run.json: the overrides, to resume
-    metrics.csv      one row per trial per run (per sweep cell)
-    summary.json     statistics over runs and the expect verdicts (fixed shape)
-    checkpoints/     job-NNNN.npz: every component's state (resumable when interrupted)
-    parts/           job-NNNN.npz: a finished job's rows
-    probes.npz       recorded ports
-    figures/*.png
-
-A job is one sweep cell's batch of runs. Interrupting (SIGINT) finishes the
-current tick, checkpoints the jobs in flight, writes what was measured with
+The directory's layout and file formats belong to :mod:`animat.rundir`. A job is
+one sweep cell's batch of runs. Interrupting (SIGINT) finishes the current tick,
+checkpoints the jobs in flight, writes what was measured with
 ``status: interrupted`` and exits 130; ``--resume DIR`` continues from the
 checkpoints and reaches the numbers an uninterrupted run reaches.
 """
@@ -20,13 +10,13 @@ checkpoints and reaches the numbers an uninterrupted run reaches.
 from __future__ import annotations
 
 import csv
+import errno
 import hashlib
 import io
 import json
 import math
 import os
 import signal
-import tempfile
 import time
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
@@ -39,66 +29,32 @@ import yaml
 from .dsl.loader import Document
 from .dsl.validate import Scenario, validate
 from .metrics import _eq, check, merge_tables, per_run, stats
-
-# ----------------------------------------------------------------------------- atomic files
-
-_UMASK = os.umask(0)
-os.umask(_UMASK)
-
-
-def atomic_write(path: Path, data: str | bytes) -> None:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    with os.fdopen(fd, "wb") as fh:
-        fh.write(data.encode("utf-8") if isinstance(data, str) else data)
-    os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes 0600; results are for sharing
-    os.replace(tmp, path)
-
-
-def atomic_savez(path: Path, arrays: dict[str, np.ndarray]) -> None:
-    buf = io.BytesIO()
-    np.savez(buf, **arrays)
-    atomic_write(path, buf.getvalue())
-
-
-def load_npz(path: Path) -> dict[str, np.ndarray]:
-    with np.load(path, allow_pickle=False) as z:
-        return {k: z[k] for k in z.files}
-
+from .rundir import (  # noqa: F401 - Job, plan_jobs, load_npz, atomic_write: this module's API before rundir
+    Checkpoint,
+    Job,
+    Part,
+    RunDir,
+    RunDirError,
+    atomic_savez,
+    atomic_write,
+    load_npz,
+    plan_jobs,
+)
 
 # ----------------------------------------------------------------------------- jobs
-
-
-@dataclass
-class Job:
-    index: int
-    cell: int
-    params: dict[str, Any]
-    runs: list[int]
-
-
-def plan_jobs(scenario: Scenario, batch: int | None = None) -> list[Job]:
-    cells = scenario.cells or [{}]
-    size = batch or scenario.spec.schedule.batch or scenario.spec.runs
-    runs = list(range(scenario.spec.runs))
-    jobs = []
-    for c, params in enumerate(cells):
-        for start in range(0, len(runs), size):
-            jobs.append(Job(len(jobs), c, params, runs[start:start + size]))
-    return jobs
 
 
 def run_job(doc: Document, job: Job, out: Path, progress=None, holder: dict | None = None) -> str:
     """Run (or resume) one job in this process; returns ``complete`` or ``interrupted``."""
     from .scheduler import Simulation
 
+    rd = RunDir(out)
     scenario = validate(doc).cell(job.params)
     sim = Simulation(scenario, np.array(job.runs))
-    ckpt = out / "checkpoints" / f"job-{job.index:04d}.npz"
+    ckpt = rd.checkpoint(job)
     if ckpt.exists():
-        state = load_npz(ckpt)
-        if str(state.get("meta/status", "")) == "interrupted":
+        state = Checkpoint.load(ckpt)
+        if state.status == "interrupted":
             sim.load_state_dict(state)
     sim.progress = progress
     if holder is not None:
@@ -108,43 +64,53 @@ def run_job(doc: Document, job: Job, out: Path, progress=None, holder: dict | No
     finished = sim.run()
     status = "complete" if finished else "interrupted"
     state = sim.state_dict()
-    state["meta/status"] = np.array(status)
-    state["meta/runs"], state["meta/cell"] = np.array(job.runs), np.array(job.cell)
-    atomic_savez(ckpt, state)
+    state.set_meta(status, job.runs, job.cell)
+    state.save(ckpt)
     if finished:
-        part = {f"col/{k}": v for k, v in sim.recorder.table().items()}
-        part.update({f"probe/{k}": v for k, v in sim.recorder.probe_arrays().items()})
-        atomic_savez(out / "parts" / f"job-{job.index:04d}.npz", part)
+        Part.save(rd.part(job), sim.recorder.table(), sim.recorder.probe_arrays())
     return status
 
 
 def _job_rows(out: Path, job: Job) -> tuple[dict | None, dict, bool]:
     """(table, probes, complete) of a job from its part, else from its interrupted checkpoint."""
-    part = out / "parts" / f"job-{job.index:04d}.npz"
-    ckpt = out / "checkpoints" / f"job-{job.index:04d}.npz"
+    rd = RunDir(out)
+    part, ckpt = rd.part(job), rd.checkpoint(job)
     if part.exists():
-        d, done = load_npz(part), True
-        cols = {k[4:]: v for k, v in d.items() if k.startswith("col/")}
-        probes = {k[6:]: v for k, v in d.items() if k.startswith("probe/")}
-    elif ckpt.exists():
-        d, done = load_npz(ckpt), False
-        cols = {k[8:]: v for k, v in d.items() if k.startswith("rec/col/")}
-        probes = {k[10:]: v for k, v in d.items() if k.startswith("rec/probe/")}
-    else:
-        return None, {}, False
-    return cols, probes, done
+        cols, probes = Part.load(part)
+        return cols, probes, True
+    if ckpt.exists():
+        cols, probes = Checkpoint.load(ckpt).records()
+        return cols, probes, False
+    return None, {}, False
 
 
 # ----------------------------------------------------------------------------- the run directory
 
 
 def new_run_dir(scenario: Scenario, root: str | Path = "runs") -> Path:
+    """A new, empty ``root/<name>/<UTC time>-<short hash>/``; a root that cannot hold it (a file, a
+    read-only folder, a name too long for the file system) is a :class:`RunDirError`."""
     text = yaml.safe_dump(scenario.resolved(), sort_keys=False, allow_unicode=True)
     short = hashlib.sha1(text.encode()).hexdigest()[:7]
     stamp = datetime.now(timezone.utc).strftime("%Y%m%dT%H%M%S.%fZ")
     path = Path(root) / scenario.name / f"{stamp}-{short}"
-    path.mkdir(parents=True, exist_ok=False)
+    try:
+        path.mkdir(parents=True, exist_ok=False)
+    except OSError as exc:
+        blocker = next((p for p in [*reversed(path.parents), path] if p.exists() and not p.is_dir()), None)
+        raise RunDirError(f"{blocker or exc.filename or path}: cannot make the run directory ({_why(exc)}); "
+                          "choose another --out") from None
     return path
+
+
+WRITE_ERRORS = {errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EPERM, errno.ENAMETOOLONG,
+                errno.ENOTDIR, errno.EEXIST, errno.EISDIR, errno.EFBIG}
+
+
+def _why(exc: OSError) -> str:
+    if isinstance(exc, (FileExistsError, NotADirectoryError)):
+        return "a file of that name is in the way"
+    return exc.strerror or str(exc)
 
 
 @dataclass
@@ -171,18 +137,26 @@ def run_scenario(scenario: Scenario, source: dict, out: Path, workers: int | Non
     from .parallel import run_jobs
 
     out = Path(out)
-    atomic_write(out / "scenario.yaml", yaml.safe_dump(scenario.resolved(), sort_keys=False, allow_unicode=True))
-    if not (out / "source.yaml").exists():
-        atomic_write(out / "source.yaml", source["text"])
-    meta = {"file": source["file"], "sets": source.get("sets", []), "quick": source.get("quick", False),
-            "batch": batch}
-    atomic_write(out / "run.json", json.dumps(meta, indent=2))
-    jobs = plan_jobs(scenario, batch)
-    todo = [j for j in jobs if not (out / "parts" / f"job-{j.index:04d}.npz").exists()]
-    t0 = time.perf_counter()
-    status = run_jobs(scenario, todo, out, workers=workers, show=progress)
-    elapsed = time.perf_counter() - t0
-    return finish(scenario, jobs, out, status, figures=figures, elapsed=elapsed)
+    rd = RunDir(out)
+    try:
+        with rd:  # the lock: a second process on this directory is refused
+            atomic_write(rd.scenario_yaml, yaml.safe_dump(scenario.resolved(), sort_keys=False, allow_unicode=True))
+            if not rd.source_yaml.exists():
+                atomic_write(rd.source_yaml, source["text"])
+            meta = {"file": source["file"], "sets": source.get("sets", []), "quick": source.get("quick", False),
+                    "batch": batch}
+            atomic_write(rd.run_json, json.dumps(meta, indent=2))
+            jobs = plan_jobs(scenario, batch)
+            todo = [j for j in jobs if not rd.part(j).exists()]
+            t0 = time.perf_counter()
+            status = run_jobs(scenario, todo, out, workers=workers, show=progress)
+            elapsed = time.perf_counter() - t0
+            return finish(scenario, jobs, out, status, figures=figures, elapsed=elapsed)
+    except OSError as exc:
+        if exc.errno not in WRITE_ERRORS:
+            raise
+        raise RunDirError(f"{exc.filename or out}: cannot write ({_why(exc)}); nothing was left half-written: "
+                          f"make room (or fix the permissions) and continue with  animat run --resume {out}") from None
 
 
 def finish(scenario: Scenario, jobs: list[Job], out: Path, status: str, figures: bool = True,
@@ -201,18 +175,19 @@ def finish(scenario: Scenario, jobs: list[Job], out: Path, status: str, figures:
     if not complete and status == "complete":
         status = "interrupted"
     merged = {c: merge_tables(t) for c, t in tables.items() if t}
-    _write_csv(out / "metrics.csv", scenario, merged)
+    rd = RunDir(out)
+    _write_csv(rd.metrics_csv, scenario, merged)
     probes = {k: np.concatenate(v) for k, v in probes.items()}
     if probes:
-        atomic_savez(out / "probes.npz", probes)
+        atomic_savez(rd.probes_npz, probes)
     summary = summarise(scenario, merged, status)
     summary["elapsed_s"] = round(elapsed, 3)
-    atomic_write(out / "summary.json", json.dumps(_clean(summary), indent=2))  # before any figure
+    atomic_write(rd.summary_json, json.dumps(_clean(summary), indent=2))  # before any figure
     if figures and merged:
         from .plots import draw_figures
 
-        summary["figures"] = draw_figures(scenario, merged, summary, out / "figures", probes)
-        atomic_write(out / "summary.json", json.dumps(_clean(summary), indent=2))
+        summary["figures"] = draw_figures(scenario, merged, summary, rd.figures, probes)
+        atomic_write(rd.summary_json, json.dumps(_clean(summary), indent=2))
     failed = [e for e in summary["expect"] if not e["pass"]]
     return Outcome(out, summary, status, elapsed, failed)
 
@@ -298,9 +273,7 @@ def _write_csv(path: Path, scenario: Scenario, merged: dict[int, dict]) -> None:
 
 
 def resume_source(path: Path) -> dict:
-    meta = json.loads((Path(path) / "run.json").read_text())
-    meta["text"] = (Path(path) / "source.yaml").read_text()
-    return meta
+    return RunDir(path).source()
 
 
 class Interrupts:

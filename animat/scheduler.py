@@ -37,6 +37,7 @@ from .dsl.schema import PhaseSpec
 from .graph import Ref
 from .metrics import Recorder
 from .module import BuildContext, StepContext
+from .rundir import Checkpoint
 from .seeds import RunStreams
 
 
@@ -244,53 +245,61 @@ class Simulation:
 
     # ------------------------------------------------------------------ checkpoints
 
-    def state_dict(self) -> dict[str, np.ndarray]:
+    def state_dict(self) -> Checkpoint:
         """Everything needed to continue exactly: components, streams, buffers, counters, records."""
-        out: dict[str, np.ndarray] = {}
+        ck = Checkpoint()
         comps = {"world": self.world, **self.modules}
         for cname, comp in comps.items():
-            for k, v in comp.state_dict().items():
-                out[f"{cname}/state/{k}"] = v
-            for k, v in comp.out.items():
-                out[f"{cname}/out/{k}"] = v.copy()
-            for k, v in self._rngs[cname].state_dict().items():
-                out[f"{cname}/rng/{k}"] = v
+            ck.put_component(cname, "state", comp.state_dict())
+            ck.put_component(cname, "out", comp.out, copy=True)
+            ck.put_component(cname, "rng", self._rngs[cname].state_dict())
         for i, buf in enumerate(self.prev.values()):
-            out[f"prev/{i}"] = buf.copy()
+            ck.put("prev", i, buf.copy())
         for k in ("trial_in_phase", "steps", "ret", "truncated"):
-            out[f"sched/{k}"] = getattr(self, k).copy()
-        out["sched/active"] = self.ctx.active.copy()
-        out["sched/t"], out["sched/trial"] = self.ctx.t.copy(), self.ctx.trial.copy()
-        out["sched/counters"] = np.array([self.phase, int(self.in_phase), self.ticks])
+            ck.put("sched", k, getattr(self, k).copy())
+        ck.put("sched", "active", self.ctx.active.copy())
+        ck.put("sched", "t", self.ctx.t.copy())
+        ck.put("sched", "trial", self.ctx.trial.copy())
+        ck.put("sched", "counters", np.array([self.phase, int(self.in_phase), self.ticks]))
         for e, c in self.events.items():
-            out[f"events/{e}"] = c.copy()
+            ck.put("events", e, c.copy())
         for i, s in enumerate(self.streaks):
-            out[f"streak/{i}"] = s.copy()
-        out.update({f"rec/{k}": v for k, v in self.recorder.state_dict().items()})
-        return out
+            ck.put("streak", i, s.copy())
+        for k, v in self.recorder.state_dict().items():
+            ck.put("rec", k, v)
+        return ck
 
-    def load_state_dict(self, d: dict[str, np.ndarray]) -> None:
-        phase, in_phase, _ = (int(v) for v in d["sched/counters"])
+    def load_state_dict(self, ck: Checkpoint | dict[str, np.ndarray]) -> None:
+        if not isinstance(ck, Checkpoint):
+            ck = Checkpoint(ck)
+        phase, in_phase, _ = (int(v) for v in ck.item("sched", "counters"))
         if in_phase:  # the phase's world params first, so that loaded state is not reset by them
             ph = self.phases[phase]
             self.world.configure(ph.world_params)
             self.ctx.learn, self.ctx.deterministic = ph.learn, ph.deterministic
-        comps = {"world": self.world, **self.modules}
-        for cname, comp in comps.items():
-            comp.load_state_dict({k.split("/", 2)[2]: d[k] for k in d if k.startswith(f"{cname}/state/")})
-            for k, v in comp.out.items():
-                v[...] = d[f"{cname}/out/{k}"]
-            self._rngs[cname].load_state_dict({k.split("/", 2)[2]: d[k] for k in d if k.startswith(f"{cname}/rng/")})
-        for i, buf in enumerate(self.prev.values()):
-            buf[...] = d[f"prev/{i}"]
+        self.load_components(ck)
+        for cname in ("world", *self.modules):
+            self._rngs[cname].load_state_dict(ck.component(cname, "rng"))
         for k in ("trial_in_phase", "steps", "ret", "truncated"):
-            getattr(self, k)[...] = d[f"sched/{k}"]
-        self.ctx.active[...] = d["sched/active"]
-        self.ctx.t[...], self.ctx.trial[...] = d["sched/t"], d["sched/trial"]
-        self.phase, in_phase, self.ticks = (int(v) for v in d["sched/counters"])
+            getattr(self, k)[...] = ck.item("sched", k)
+        self.ctx.active[...] = ck.item("sched", "active")
+        self.ctx.t[...], self.ctx.trial[...] = ck.item("sched", "t"), ck.item("sched", "trial")
+        self.phase, in_phase, self.ticks = (int(v) for v in ck.item("sched", "counters"))
         self.in_phase = bool(in_phase)
         for e, c in self.events.items():
-            c[...] = d[f"events/{e}"]
+            c[...] = ck.item("events", e)
         for i, s in enumerate(self.streaks):
-            s[...] = d[f"streak/{i}"]
-        self.recorder.load_state_dict({k[4:]: v for k, v in d.items() if k.startswith("rec/")})
+            s[...] = ck.item("streak", i)
+        self.recorder.load_state_dict(ck.group("rec"))
+
+    def load_components(self, ck: Checkpoint, partial: bool = False) -> None:
+        """Components' state and outputs and the ``prev()`` buffers from ``ck`` (``partial``: those it has)."""
+        comps = {"world": self.world, **self.modules}
+        for cname, comp in comps.items():
+            comp.load_state_dict(ck.component(cname, "state"))
+            for k, v in comp.out.items():
+                if not partial or ck.has(cname, "out", k):
+                    v[...] = ck.get(cname, "out", k)
+        for i, buf in enumerate(self.prev.values()):
+            if not partial or ck.has_item("prev", i):
+                buf[...] = ck.item("prev", i)

@@ -110,7 +110,7 @@ def extract(
     from rich.console import Console
 
     from animat.behaviours.fuzzy.extract import ExtractError, extracted_data, from_run
-    from animat.runs import atomic_write
+    from animat.rundir import atomic_write
 
     try:
         rb, shapes, meta = from_run(str(run_dir), module, run, cell)

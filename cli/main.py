@@ -38,16 +38,33 @@ def _load(file: Path, sets: list[str], quick: bool):
         _fail(exc)
 
 
-def _load_source(source: dict):
-    """The scenario a run directory was made from (its saved text, --set values and --quick)."""
-    from animat.dsl import ScenarioError
-    from animat.dsl.loader import load_text
-    from animat.dsl.validate import prepare
+def _text(file: Path) -> str:
+    from animat.dsl.loader import read_file
 
+    return read_file(str(file))  # already read and validated by _load: it cannot fail here
+
+
+def _open_run_dir(path: Path, what: str = "a run directory"):
+    """(RunDir, source, scenario) of an existing run directory; every way it can be wrong is exit 2."""
+    from animat.dsl import ScenarioError
+    from animat.rundir import RunDir, RunDirError
+
+    rd = RunDir(path)
     try:
-        return prepare(load_text(source["text"], source["file"]), source["sets"], source["quick"])
+        source = rd.source()
+        return rd, source, rd.scenario(source)
+    except OSError as exc:
+        _stop(f"{path}: not {what} ({exc.strerror}: {exc.filename})")
+    except RunDirError as exc:
+        _stop(str(exc))
     except ScenarioError as exc:
         _fail(exc)
+
+
+def _stop(message: str) -> None:
+    """A problem with a file or directory that is not a scenario's: the message, exit 2."""
+    typer.echo(message, err=True)
+    raise typer.Exit(2)
 
 
 def _grid_sets(grid: list[str]) -> list[str]:
@@ -65,14 +82,18 @@ def _grid_sets(grid: list[str]) -> list[str]:
 
 def _execute(scenario, source: dict, out_dir: Path | None, resume: Path | None, workers, batch,
              quiet: bool, figures: bool) -> None:
+    from animat.rundir import RunDirError
     from animat.runs import new_run_dir, run_scenario
 
-    out = resume if resume else new_run_dir(scenario, out_dir or Path("runs"))
-    if not quiet:
-        typer.echo(f"{scenario.name}: {scenario.spec.about}".rstrip(": "))
-        typer.echo(f"run directory: {out}")
-    outcome = run_scenario(scenario, source, out, workers=workers, batch=batch, progress=not quiet,
-                           figures=figures)
+    try:
+        out = resume if resume else new_run_dir(scenario, out_dir or Path("runs"))
+        if not quiet:
+            typer.echo(f"{scenario.name}: {scenario.spec.about}".rstrip(": "))
+            typer.echo(f"run directory: {out}")
+        outcome = run_scenario(scenario, source, out, workers=workers, batch=batch, progress=not quiet,
+                               figures=figures)
+    except RunDirError as exc:
+        _stop(str(exc))
     _closing_table(outcome, quiet)
     raise typer.Exit(outcome.exit_code)
 
@@ -133,20 +154,13 @@ def run(
     if view:
         _view(file, set_, quick)
     if resume is not None:
-        from animat.runs import resume_source
-
-        try:
-            source = resume_source(resume)
-        except OSError as exc:
-            typer.echo(f"{resume}: not a run directory ({exc.strerror})", err=True)
-            raise typer.Exit(2) from None
-        scenario = _load_source(source)
+        _, source, scenario = _open_run_dir(resume)
         _execute(scenario, source, None, resume, workers, source.get("batch") or batch, quiet, not no_figures)
     if file is None:
         typer.echo("give a scenario file (or --resume DIR)", err=True)
         raise typer.Exit(2)
     scenario = _load(file, set_, quick)
-    source = {"file": str(file), "text": file.read_text(), "sets": set_, "quick": quick}
+    source = {"file": str(file), "text": _text(file), "sets": set_, "quick": quick}
     _execute(scenario, source, out, None, workers, batch, quiet, not no_figures)
 
 
@@ -178,15 +192,15 @@ def replay(
 ) -> None:
     """Render a recorded arena trial as an animation, headless (matplotlib)."""
     from animat.plots.arena import replay as render
-    from animat.runs import load_npz, resume_source
+    from animat.rundir import RunDirError, load_npz
 
+    rd, source, scenario = _open_run_dir(run_dir, "a run directory with probes.npz")
     try:
-        source = resume_source(run_dir)
-        probes = load_npz(run_dir / "probes.npz")
+        probes = load_npz(rd.probes_npz)
     except OSError as exc:
-        typer.echo(f"{run_dir}: not a run directory with probes.npz ({exc.strerror})", err=True)
-        raise typer.Exit(2) from None
-    scenario = _load_source(source)
+        _stop(f"{run_dir}: not a run directory with probes.npz ({exc.strerror})")
+    except RunDirError as exc:
+        _stop(str(exc))
     if scenario.world_cls.type_name != "arena":
         typer.echo(f"{run_dir}: replay draws an arena world; this run's world is "
                    f"'{scenario.world_cls.type_name}'", err=True)
@@ -221,7 +235,7 @@ def sweep(
     """Run a grid of cells (the scenario's sweep: plus --grid), each with its seeds."""
     sets = list(set_) + _grid_sets(grid)
     scenario = _load(file, sets, quick)
-    source = {"file": str(file), "text": file.read_text(), "sets": sets, "quick": quick}
+    source = {"file": str(file), "text": _text(file), "sets": sets, "quick": quick}
     _execute(scenario, source, out, None, workers, batch, quiet, not no_figures)
 
 

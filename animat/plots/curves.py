@@ -27,7 +27,7 @@ def cell_label(params: dict, sweep: dict) -> str:
 
 
 def _save(fig, path: Path) -> None:
-    from ..runs import atomic_write
+    from ..rundir import atomic_write
 
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")

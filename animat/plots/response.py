@@ -14,30 +14,24 @@ from pathlib import Path
 
 import numpy as np
 
+from ..rundir import CHECKPOINTS, Checkpoint, RunDir, plan_jobs
 from .curves import _save
 
 
 def evaluate_grid(scenario, run_dir: Path, f) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(xs, ys, values[ny, nx]) of ``f.output`` over ``f.ranges`` of ``f.input``'s ``f.dims``."""
     from ..graph import parse_ref
-    from ..runs import load_npz, plan_jobs
     from ..scheduler import Simulation
 
     if scenario.cells:  # a sweep: the first cell's agent
         scenario = scenario.cell(scenario.cells[0])
-    state, job_runs = _checkpoint_of(scenario, run_dir, f.run, plan_jobs, load_npz)
-    row = job_runs.index(f.run)
+    state, job_runs = _checkpoint_of(scenario, RunDir(run_dir), f.run)
     n = f.grid
     xs = np.linspace(*f.ranges[0], n)
     ys = np.linspace(*f.ranges[1], n)
     sim = Simulation(scenario, np.full(n * n, f.run))
     B = n * n
-    picked = {}
-    for k, v in state.items():
-        v = np.asarray(v)
-        if k.startswith(("world/", "prev/")) or "/state/" in k or "/out/" in k:
-            picked[k] = np.repeat(v[row:row + 1], B, axis=0) if v.ndim and v.shape[0] == len(job_runs) else v
-    _load_components(sim, picked)
+    sim.load_components(state.rows(job_runs.index(f.run), B, len(job_runs)), partial=True)
     sim.ctx.learn, sim.ctx.deterministic = False, True
     sim.ctx.active[:] = True
     src, out = parse_ref(f.input), parse_ref(f.output)
@@ -97,28 +91,14 @@ def _downstream(graph, start: str) -> set[str]:
     return reached
 
 
-def _checkpoint_of(scenario, run_dir: Path, run: int, plan_jobs, load_npz) -> tuple[dict, list[int]]:
+def _checkpoint_of(scenario, rd: RunDir, run: int) -> tuple[Checkpoint, list[int]]:
     if run >= scenario.spec.runs:
         raise ValueError(f"run {run} does not exist (the scenario has {scenario.spec.runs} runs)")
-    for ckpt in sorted((run_dir / "checkpoints").glob("job-*.npz")):
-        state = load_npz(ckpt)
-        if "meta/runs" in state and int(state["meta/cell"]) == 0 and run in state["meta/runs"].tolist():
-            return state, state["meta/runs"].tolist()
+    for path in rd.checkpoints():
+        state = Checkpoint.load(path)
+        if state.runs is not None and state.cell == 0 and run in state.runs:
+            return state, state.runs
     for job in plan_jobs(scenario):  # run directories written before meta/runs was saved
-        ckpt = run_dir / "checkpoints" / f"job-{job.index:04d}.npz"
-        if job.cell == 0 and run in job.runs and ckpt.exists():
-            return load_npz(ckpt), list(job.runs)
-    raise FileNotFoundError(f"no checkpoint in {run_dir / 'checkpoints'} holds run {run}")
-
-
-def _load_components(sim, d: dict) -> None:
-    comps = {"world": sim.world, **sim.modules}
-    for cname, comp in comps.items():
-        comp.load_state_dict({k.split("/", 2)[2]: d[k] for k in d if k.startswith(f"{cname}/state/")})
-        for k, v in comp.out.items():
-            key = f"{cname}/out/{k}"
-            if key in d:
-                v[...] = d[key]
-    for i, buf in enumerate(sim.prev.values()):
-        if f"prev/{i}" in d:
-            buf[...] = d[f"prev/{i}"]
+        if job.cell == 0 and run in job.runs and rd.checkpoint(job).exists():
+            return rd.read_checkpoint(job), list(job.runs)
+    raise FileNotFoundError(f"no checkpoint in {rd.path / CHECKPOINTS} holds run {run}")

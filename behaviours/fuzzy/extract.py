@@ -144,21 +144,20 @@ def from_run(run_dir: str, module: str, run: int = 0, cell: int = 0) -> tuple[Ru
     directory, from its last checkpoint (the state at the end of the run, or where it was
     interrupted). The consequents are the weights of every module whose ``features`` are
     ``module.phi`` and that has a linear layer ``w`` over them."""
-    from pathlib import Path
 
     from animat.dsl import ScenarioError
     from animat.dsl.errors import suggest
-    from animat.dsl.loader import load_text
-    from animat.dsl.validate import prepare
-    from animat.runs import load_npz, plan_jobs, resume_source
+    from animat.rundir import RunDir, RunDirError
 
-    out = Path(run_dir)
+    rd = RunDir(run_dir)
     try:
-        source = resume_source(out)
+        source = rd.source()
     except OSError as exc:
         raise ExtractError(f"{run_dir}: not a run directory ({exc.strerror}: {exc.filename})") from None
+    except RunDirError as exc:
+        raise ExtractError(str(exc)) from None
     try:
-        scenario = prepare(load_text(source["text"], source["file"]), source["sets"], source["quick"])
+        scenario = rd.scenario(source)
     except ScenarioError as exc:
         raise ExtractError(f"{run_dir}: its scenario no longer validates:\n{exc}") from None
     gbfs = [n for n, c in scenario.module_classes.items() if c.type_name == "gbf"]
@@ -170,22 +169,24 @@ def from_run(run_dir: str, module: str, run: int = 0, cell: int = 0) -> tuple[Ru
         raise ExtractError(f"--cell {cell}: the run has {cells} cell{'s' if cells != 1 else ''} (0..{cells - 1})")
     if not 0 <= run < scenario.spec.runs:
         raise ExtractError(f"--run {run}: the run has {scenario.spec.runs} runs (0..{scenario.spec.runs - 1})")
-    job = next(j for j in plan_jobs(scenario, source.get("batch")) if j.cell == cell and run in j.runs)
-    ckpt = out / "checkpoints" / f"job-{job.index:04d}.npz"
+    job = rd.job_of(scenario, run, cell, source.get("batch"))
+    ckpt = rd.checkpoint(job)
     if not ckpt.exists():
         raise ExtractError(f"{run_dir}: no checkpoint {ckpt.name} (the run has not got that far)")
-    state = load_npz(ckpt)
+    try:
+        state = rd.read_checkpoint(job)
+    except RunDirError as exc:
+        raise ExtractError(str(exc)) from None
     row = job.runs.index(run)
-    net = {k: state[f"{module}/out/{k}"][row] for k in ("centres", "info", "scales", "alive")}
+    net = {k: state.get(module, "out", k)[row] for k in ("centres", "info", "scales", "alive")}
     graph = scenario.graph
     consequents: dict[str, np.ndarray] = {}
     M = net["centres"].shape[0]
     for name in graph.order:
         ref = graph.sources[name].get("features")
-        key = f"{name}/state/w"
-        if ref is None or ref.module != module or ref.port != "phi" or key not in state:
+        if ref is None or ref.module != module or ref.port != "phi" or not state.has(name, "state", "w"):
             continue
-        w = state[key][row]
+        w = state.get(name, "state", "w")[row]
         if w.shape[-1] != M:
             continue
         if w.ndim == 1:
@@ -207,7 +208,7 @@ def from_run(run_dir: str, module: str, run: int = 0, cell: int = 0) -> tuple[Ru
             template = None
     rules, shapes = network_rules(net["centres"], net["info"], net["scales"], net["alive"], consequents,
                                   template, about=f"rules read from {module} of {run_dir}, run {run}")
-    status = str(state.get("meta/status", "unknown"))
+    status = state.status or "unknown"
     meta = {"run_dir": str(run_dir), "module": module, "run": run, "cell": cell, "checkpoint": ckpt.name,
             "status": status, "consumers": sorted({n.rsplit("_", 1)[0] if n not in graph.order else n
                                                    for n in consequents})}
