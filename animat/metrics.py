@@ -330,12 +330,15 @@ def check(e: ExpectSpec, values: np.ndarray | None = None, cells: list | None = 
     curve = []
     for key, members in groups.items():
         scores = [stat(v, stat_name) for _, v in members]
-        pick = (np.nanargmin if e.best == "min" else np.nanargmax)(scores) if e.best_over else 0
         if not e.best_over and len(members) > 1:
             verdict.update(observed=None, error=f"{len(members)} cells match; fix the other axes with where:"
                            " or best_over:", **{"pass": False})
             return verdict
-        curve.append((key, scores[pick], members[pick][0]))
+        pick = best_index(scores, e.best) if e.best_over else 0
+        if pick is None:  # no cell of the group has a number (not run yet, or all NaN): a gap
+            curve.append((key, float("nan"), members[0][0]))
+        else:
+            curve.append((key, scores[pick], members[pick][0]))
     if not curve:
         verdict.update(observed=None, error="no cell matches where:", **{"pass": False})
         return verdict
@@ -360,11 +363,24 @@ def check(e: ExpectSpec, values: np.ndarray | None = None, cells: list | None = 
             ok = bool(np.all(d <= 0) and ys[-1] < ys[0])
         verdict.update(observed=ys, **{"pass": ok})
     elif m["stat"] in ("argmin", "argmax"):
-        at = xs[int((np.nanargmin if m["stat"] == "argmin" else np.nanargmax)(ys))]
+        pick = best_index(ys, m["stat"][3:])
+        if pick is None:
+            verdict.update(observed=None, curve=ys, error="no cell along the axis has a number", **{"pass": False})
+            return verdict
+        at = xs[pick]
         verdict.update(observed=at, curve=ys, **{"pass": _compare(m, float(at))})
     else:
         verdict.update(observed=ys, **{"pass": all(_compare(m, y) for y in ys)})
     return verdict
+
+
+def best_index(scores, best: str) -> int | None:
+    """Index of the least (``best: min``) or greatest score, NaNs ignored; None when every score is
+    NaN (cells not run yet after an interrupt, or a NaN sweep value)."""
+    a = np.asarray(scores, float)
+    if not len(a) or np.isnan(a).all():
+        return None
+    return int(np.nanargmin(a) if best == "min" else np.nanargmax(a))
 
 
 def _ratio(e: ExpectSpec, m: re.Match, cells: list, verdict: dict) -> dict:

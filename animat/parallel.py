@@ -1,124 +1,41 @@
-"""Running jobs: in this process, or in a local pool of worker processes.
+"""Running a scenario's jobs on a backend (:mod:`animat.backends`), with a progress bar.
 
-The pool is one small interface (:func:`run_jobs`) so that another backend (Ray)
-can stand beside it. Workers are spawned processes that take jobs from a queue
-and report progress and results on another; each job writes its own part and
-checkpoint into the run directory, so results never travel through pickles.
+:func:`run_jobs` is what ``run_scenario`` calls: it wraps each job in a
+:class:`~animat.backends.Task`, hands them to the backend (the local pool unless one
+is given) under :class:`~animat.signals.Interrupts`, and sums up what came back.
 """
 
 from __future__ import annotations
 
-import multiprocessing as mp
-import os
-import queue
-import signal
-import time
 from pathlib import Path
 
-from .runs import Interrupts, Job, run_job
+from .backends import Backend, Result, Task, make_backend
+from .backends.local import default_workers
+from .runs import Job
+from .signals import Interrupts
+
+__all__ = ["default_workers", "run_jobs"]
 
 
-def default_workers() -> int:
-    return max(1, os.cpu_count() or 1)
-
-
-def run_jobs(scenario, jobs: list[Job], out: Path, workers: int | None = None, show: bool = True) -> str:
-    """Run ``jobs``; returns ``complete`` or ``interrupted``."""
+def run_jobs(scenario, jobs: list[Job], out: Path, workers: int | None = None, show: bool = True,
+             backend: Backend | None = None) -> tuple[str, dict[int, dict]]:
+    """Run ``jobs`` of ``scenario`` into ``out``; returns the status (``complete`` or ``interrupted``)
+    and the failed jobs (job index → error, module and traceback)."""
     from .scheduler import Simulation  # noqa: F401 - import cost paid before the clock of the bar
 
-    total_trials = _total_trials(scenario, jobs)
-    workers = min(workers or default_workers(), len(jobs)) if jobs else 1
-    with _Progress(show, total_trials, scenario.name) as bar, Interrupts() as holder:
-        if workers <= 1:
-            status = "complete"
-            for job in jobs:
-                if holder["interrupt"]:
-                    status = "interrupted"
-                    break
-                if run_job(scenario.doc, job, out, progress=bar.advance, holder=holder) != "complete":
-                    status = "interrupted"
-                    break
-            return status
-        return _pool(scenario, jobs, out, workers, bar, holder)
+    backend = backend or make_backend("local", workers=workers)
+    tasks = [Task(scenario.doc, job, Path(out)) for job in jobs]
+    with _Progress(show, _total_trials(scenario, jobs), scenario.name) as bar, Interrupts() as holder:
+        results: list[Result] = backend.run(tasks, bar.advance, holder)
+    failed = {r.task.job.index: r.error for r in results if r.status == "failed"}
+    stopped = holder["interrupt"] or any(r.status == "interrupted" for r in results)
+    return ("interrupted" if stopped else "complete"), failed
 
 
 def _total_trials(scenario, jobs: list[Job]) -> int:
     spec = scenario.spec
     per_run = sum(p.trials for p in spec.schedule.phases) if spec.schedule.phases else spec.schedule.trials
     return per_run * sum(len(j.runs) for j in jobs)
-
-
-def _pool(scenario, jobs, out, workers, bar, holder) -> str:
-    ctx = mp.get_context("spawn")
-    tasks, results = ctx.Queue(), ctx.Queue()
-    for job in jobs:
-        tasks.put(job)
-    for _ in range(workers):
-        tasks.put(None)
-    procs = [ctx.Process(target=_worker, args=(scenario.doc, str(out), tasks, results), daemon=True)
-             for _ in range(workers)]
-    for p in procs:
-        p.start()
-    holder["pids"] = [p.pid for p in procs]
-    status, finished, alive = "complete", 0, workers
-    while alive:
-        try:
-            kind, *rest = results.get(timeout=0.2)
-        except queue.Empty:
-            if not any(p.is_alive() for p in procs):
-                break
-            continue
-        if kind == "progress":
-            bar.advance(*rest)
-        elif kind == "done":
-            finished += 1
-            if rest[0] != "complete":
-                status = "interrupted"
-        elif kind == "error":
-            for p in procs:
-                p.terminate()
-            raise RuntimeError(f"a worker failed:\n{rest[0]}")
-        elif kind == "exit":
-            alive -= 1
-    for p in procs:
-        p.join(timeout=10)
-    if holder["interrupt"] or finished < len(jobs):
-        status = "interrupted"
-    return status
-
-
-def _worker(doc, out: str, tasks, results) -> None:
-    holder = {"interrupt": False, "sim": None}
-
-    def on_sigint(signum, frame):
-        holder["interrupt"] = True
-        if holder["sim"] is not None:
-            holder["sim"].interrupt = True
-
-    signal.signal(signal.SIGINT, on_sigint)
-    pending = [0, 0, time.monotonic()]
-
-    def progress(trials: int, ticks: int) -> None:
-        pending[0] += trials
-        pending[1] += ticks
-        if time.monotonic() - pending[2] > 0.2:
-            results.put(("progress", pending[0], pending[1]))
-            pending[:] = [0, 0, time.monotonic()]
-
-    try:
-        while not holder["interrupt"]:
-            job = tasks.get()
-            if job is None:
-                break
-            status = run_job(doc, job, Path(out), progress=progress, holder=holder)
-            results.put(("progress", pending[0], pending[1]))
-            pending[:2] = [0, 0]
-            results.put(("done", status))
-    except Exception:  # a bug in a module must not hang the parent
-        import traceback
-
-        results.put(("error", traceback.format_exc()))
-    results.put(("exit",))
 
 
 class _Progress:

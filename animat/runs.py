@@ -11,10 +11,13 @@
     probes.npz       recorded ports
     figures/*.png
 
-A job is one sweep cell's batch of runs. Interrupting (SIGINT) finishes the
-current tick, checkpoints the jobs in flight, writes what was measured with
-``status: interrupted`` and exits 130; ``--resume DIR`` continues from the
-checkpoints and reaches the numbers an uninterrupted run reaches.
+A job is one sweep cell's batch of runs. Interrupting (SIGINT or SIGTERM, see
+animat/signals.py) finishes the current tick, checkpoints the jobs in flight, writes
+what was measured with ``status: interrupted`` and exits 130; ``--resume DIR``
+continues from the checkpoints and reaches the numbers an uninterrupted run reaches.
+A job that raises is listed under ``failures`` in summary.json (its cell
+``status: failed``, the run ``status: failed``, exit 1) while the others complete;
+``--resume`` runs it again.
 """
 
 from __future__ import annotations
@@ -25,7 +28,6 @@ import io
 import json
 import math
 import os
-import signal
 import tempfile
 import time
 from dataclasses import dataclass, field
@@ -159,14 +161,15 @@ class Outcome:
     def exit_code(self) -> int:
         if self.status == "interrupted":
             return 130
-        return 1 if self.failed else 0
+        return 1 if self.failed or self.status == "failed" else 0
 
 
 def run_scenario(scenario: Scenario, source: dict, out: Path, workers: int | None = None,
-                 batch: int | None = None, progress: bool = True, figures: bool = True) -> Outcome:
+                 batch: int | None = None, progress: bool = True, figures: bool = True, backend=None) -> Outcome:
     """Run every job of ``scenario`` into ``out`` (new or being resumed) and write the results.
 
     ``source`` is ``{"file", "text", "sets", "quick"}``: what ``--resume`` needs to rebuild it.
+    ``backend``: where the jobs run (:mod:`animat.backends`; default the local pool of ``workers``).
     """
     from .parallel import run_jobs
 
@@ -180,20 +183,26 @@ def run_scenario(scenario: Scenario, source: dict, out: Path, workers: int | Non
     jobs = plan_jobs(scenario, batch)
     todo = [j for j in jobs if not (out / "parts" / f"job-{j.index:04d}.npz").exists()]
     t0 = time.perf_counter()
-    status = run_jobs(scenario, todo, out, workers=workers, show=progress)
+    status, failures = run_jobs(scenario, todo, out, workers=workers, show=progress, backend=backend)
     elapsed = time.perf_counter() - t0
-    return finish(scenario, jobs, out, status, figures=figures, elapsed=elapsed)
+    return finish(scenario, jobs, out, status, figures=figures, elapsed=elapsed, failures=failures)
 
 
 def finish(scenario: Scenario, jobs: list[Job], out: Path, status: str, figures: bool = True,
-           elapsed: float = 0.0) -> Outcome:
+           elapsed: float = 0.0, failures: dict[int, dict] | None = None) -> Outcome:
+    """Merge the jobs' rows into metrics.csv, probes.npz and summary.json (and the figures).
+
+    ``failures``: the jobs that raised (job index → error); their cells are ``status: failed``."""
     cells = scenario.cells or [{}]
     tables: dict[int, list] = {c: [] for c in range(len(cells))}
     probes: dict[str, list] = {}
     complete = True
+    failures = failures or {}
+    cell_done = dict.fromkeys(range(len(cells)), True)
     for job in jobs:
         cols, pr, done = _job_rows(out, job)
-        complete &= done
+        complete &= done or job.index in failures
+        cell_done[job.cell] &= done
         if cols is not None:
             tables[job.cell].append(cols)
             for k, v in pr.items():
@@ -205,7 +214,10 @@ def finish(scenario: Scenario, jobs: list[Job], out: Path, status: str, figures:
     probes = {k: np.concatenate(v) for k, v in probes.items()}
     if probes:
         atomic_savez(out / "probes.npz", probes)
+    if failures and status == "complete":
+        status = "failed"
     summary = summarise(scenario, merged, status)
+    _record_failures(summary, jobs, failures, cell_done)
     summary["elapsed_s"] = round(elapsed, 3)
     atomic_write(out / "summary.json", json.dumps(_clean(summary), indent=2))  # before any figure
     if figures and merged:
@@ -215,6 +227,18 @@ def finish(scenario: Scenario, jobs: list[Job], out: Path, status: str, figures:
         atomic_write(out / "summary.json", json.dumps(_clean(summary), indent=2))
     failed = [e for e in summary["expect"] if not e["pass"]]
     return Outcome(out, summary, status, elapsed, failed)
+
+
+def _record_failures(summary: dict, jobs: list[Job], failures: dict[int, dict], cell_done: dict[int, bool]) -> None:
+    """``failures`` in summary.json: one entry per failed job (its cell, runs, error, module,
+    traceback); a sweep's cells each get ``status`` (``failed`` when one of its jobs raised)."""
+    summary["failures"] = [{"job": j.index, "cell": j.cell, "runs": j.runs, **failures[j.index]}
+                           for j in jobs if j.index in failures]
+    failed_cells = {f["cell"]: f for f in summary["failures"]}
+    for c, cell in enumerate(summary["cells"]):
+        cell["status"] = "failed" if c in failed_cells else ("complete" if cell_done[c] else "interrupted")
+        if c in failed_cells:
+            cell["error"] = failed_cells[c]["error"]
 
 
 def summarise(scenario: Scenario, merged: dict[int, dict], status: str) -> dict:
@@ -301,29 +325,3 @@ def resume_source(path: Path) -> dict:
     meta = json.loads((Path(path) / "run.json").read_text())
     meta["text"] = (Path(path) / "source.yaml").read_text()
     return meta
-
-
-class Interrupts:
-    """SIGINT handling: the first Ctrl-C asks jobs to stop at the end of the tick."""
-
-    def __init__(self):
-        self.holder: dict[str, Any] = {"interrupt": False, "sim": None, "pids": []}
-        self._old = None
-
-    def __enter__(self):
-        def handler(signum, frame):
-            self.holder["interrupt"] = True
-            if self.holder.get("sim") is not None:
-                self.holder["sim"].interrupt = True
-            for pid in self.holder.get("pids", []):
-                try:
-                    os.kill(pid, signal.SIGINT)
-                except OSError:
-                    pass
-
-        self._old = signal.signal(signal.SIGINT, handler)
-        return self.holder
-
-    def __exit__(self, *exc):
-        signal.signal(signal.SIGINT, self._old)
-        return False

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..metrics import short_names, stat
+from ..metrics import best_index, short_names, stat
 
 
 def cell_label(params: dict, sweep: dict) -> str:
@@ -87,7 +87,9 @@ def sweep_curve(scenario, summary: dict, f, path: Path) -> None:
             if not group:
                 continue
             scores = [stat(np.array(c["metrics"][f.metric]["values"], float), "mean") for c in group]
-            pick = int((np.nanargmin if f.best == "min" else np.nanargmax)(scores)) if f.best_over else 0
+            pick = best_index(scores, f.best) if f.best_over else 0
+            if pick is None:  # no number in any cell of the group yet
+                continue
             m = group[pick]["metrics"][f.metric]
             xs.append(x)
             ys.append(m["mean"])

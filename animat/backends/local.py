@@ -1,0 +1,181 @@
+"""The local backend: jobs in this process (one worker), else in a pool of spawned processes.
+
+The pool hands out one task at a time to whichever worker asks for one, so that it
+always knows which job each worker holds: a worker that dies in the middle of a job
+(killed, out of memory, a crash in native code) has that job run again once by a fresh
+worker; a second loss makes it a ``failed`` job. Workers write their checkpoints and
+parts straight into the run directory (they share this machine's disk), die with the
+parent (:func:`animat.signals.die_with_parent`), and stop at the end of a tick on
+SIGINT/SIGTERM (passed on by the parent's :class:`animat.signals.Interrupts`).
+"""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import os
+import queue
+import time
+from collections import deque
+from typing import Any
+
+from . import Progress, Result, Task, run_task
+
+RETRIES = 1  # a lost worker's job is run once more
+
+
+def default_workers() -> int:
+    return max(1, os.cpu_count() or 1)
+
+
+class LocalBackend:
+    """Worker processes on this machine (``workers``, default one per core; 1: in this process)."""
+
+    name = "local"
+
+    def __init__(self, workers: int | None = None):
+        self.workers = workers
+
+    def run(self, tasks: list[Task], progress: Progress, holder: dict[str, Any]) -> list[Result]:
+        workers = min(self.workers or default_workers(), len(tasks))
+        if workers <= 1:
+            return _sequential(tasks, progress, holder)
+        return _Pool(tasks, workers, progress, holder).run()
+
+
+def _sequential(tasks: list[Task], progress: Progress, holder: dict[str, Any]) -> list[Result]:
+    results = []
+    for task in tasks:
+        if holder["interrupt"]:
+            results.append(Result(task, "interrupted"))  # not started: --resume runs it
+            continue
+        results.append(run_task(task, progress, holder))
+    return results
+
+
+class _Pool:
+    def __init__(self, tasks: list[Task], workers: int, progress: Progress, holder: dict[str, Any]):
+        self.tasks, self.progress, self.holder = tasks, progress, holder
+        self.ctx = mp.get_context("spawn")
+        self.results_q = self.ctx.Queue()
+        self.pending = deque(range(len(tasks)))
+        self.results: list[Result | None] = [None] * len(tasks)
+        self.procs: dict[int, Any] = {}
+        self.inboxes: dict[int, Any] = {}
+        self.holding: dict[int, int] = {}  # worker → the task it runs
+        self.losses: dict[int, int] = {}
+        self.next_id = 0
+        for _ in range(workers):
+            self._start_worker()
+
+    def _start_worker(self) -> None:
+        wid, self.next_id = self.next_id, self.next_id + 1
+        inbox = self.ctx.Queue()
+        p = self.ctx.Process(target=_worker, args=(wid, os.getpid(), inbox, self.results_q), daemon=True)
+        p.start()
+        self.procs[wid], self.inboxes[wid] = p, inbox
+        self.holder["pids"] = [q.pid for q in self.procs.values()]
+
+    def run(self) -> list[Result]:
+        try:
+            while self.procs:
+                try:
+                    self._handle(self.results_q.get(timeout=0.2))
+                except queue.Empty:
+                    self._reap()
+        finally:
+            for p in self.procs.values():
+                p.terminate()
+        for p in self.procs.values():
+            p.join(timeout=10)
+        return [r or Result(self.tasks[i], "interrupted") for i, r in enumerate(self.results)]
+
+    def _handle(self, msg: tuple) -> None:
+        kind, wid, *rest = msg
+        if kind == "progress":
+            self.progress(*rest)
+        elif kind == "ready":
+            if wid not in self.procs:
+                return
+            if self.pending and not self.holder["interrupt"]:
+                i = self.pending.popleft()
+                self.holding[wid] = i
+                self.inboxes[wid].put((i, self.tasks[i]))
+            else:
+                self.inboxes[wid].put(None)
+        elif kind == "done":
+            i, status, error = rest
+            self.results[i] = Result(self.tasks[i], status, error)
+            self.holding.pop(wid, None)
+        elif kind == "exit":
+            p = self.procs.pop(wid, None)
+            if p is not None:
+                p.join(timeout=10)
+            self.holder["pids"] = [q.pid for q in self.procs.values()]
+        elif kind == "error":  # the worker itself broke (not a job): a bug
+            raise RuntimeError(f"a worker failed:\n{rest[0]}")
+
+    def _reap(self) -> None:
+        """Workers that died without saying so: their job runs again once (on a new worker)."""
+        dead = [wid for wid, p in self.procs.items() if not p.is_alive()]
+        if not dead:
+            return
+        while True:  # what they said before dying counts first
+            try:
+                self._handle(self.results_q.get_nowait())
+            except queue.Empty:
+                break
+        for wid in dead:
+            p = self.procs.pop(wid, None)
+            if p is None:
+                continue
+            self.holder["pids"] = [q.pid for q in self.procs.values()]
+            i = self.holding.pop(wid, None)
+            if i is None:
+                continue
+            if self.holder["interrupt"]:
+                self.results[i] = Result(self.tasks[i], "interrupted")
+                continue
+            self.losses[i] = self.losses.get(i, 0) + 1
+            if self.losses[i] <= RETRIES:
+                self.pending.appendleft(i)
+                self._start_worker()
+            else:
+                self.results[i] = Result(self.tasks[i], "failed", {
+                    "error": f"the worker process running this job died (exit code {p.exitcode}), "
+                             f"{self.losses[i]} times",
+                    "traceback": ""})
+        if self.pending and not self.procs and not self.holder["interrupt"]:
+            self._start_worker()
+
+
+def _worker(wid: int, parent: int, inbox, results) -> None:
+    from ..signals import die_with_parent, new_holder, worker_signals
+
+    die_with_parent(parent)
+    holder = new_holder()
+    worker_signals(holder)
+    pending = [0, 0, time.monotonic()]
+
+    def progress(trials: int, ticks: int) -> None:
+        pending[0] += trials
+        pending[1] += ticks
+        if time.monotonic() - pending[2] > 0.2:
+            results.put(("progress", wid, pending[0], pending[1]))
+            pending[:] = [0, 0, time.monotonic()]
+
+    try:
+        while True:
+            results.put(("ready", wid))
+            item = inbox.get()
+            if item is None:
+                break
+            i, task = item
+            result = run_task(task, progress, holder)
+            results.put(("progress", wid, pending[0], pending[1]))
+            pending[:2] = [0, 0]
+            results.put(("done", wid, i, result.status, result.error))
+    except Exception:  # a bug outside any job must not hang the parent
+        import traceback
+
+        results.put(("error", wid, traceback.format_exc()))
+    results.put(("exit", wid))

@@ -1,0 +1,206 @@
+"""The Ray backend: each job is one Ray task; its files travel back to the driver.
+
+A task receives the scenario document (put in Ray's object store once per scenario),
+its job and the bytes of the job's checkpoint (when resuming); it runs the job in a
+scratch directory on whichever node Ray picked and returns the files the job wrote
+(its checkpoint, and its part when finished) as bytes. The driver — the process that
+ran ``animat run`` — writes them into the one run directory, so the workers need no
+shared filesystem and nothing but the driver ever writes into a run directory.
+
+Progress and interrupts go through one small actor: tasks add their trials and ticks
+to it every 0.2 s and read back whether to stop; on Ctrl-C (or SIGTERM) the driver
+sets its stop flag, running tasks stop at the end of their tick and return their
+checkpoints, tasks not yet started return at once, and whatever has not come back
+after :data:`GRACE_S` seconds is cancelled. A task whose worker process (or node) is
+lost is run again once by Ray (``max_retries=1``); a second loss is a failed job.
+
+With no ``address`` a local Ray is started for the run (``num_cpus`` = ``--workers``,
+else one per core) on 127.0.0.1, without dashboard or usage statistics, and stopped
+afterwards; with one, the driver joins that cluster (``ray start --head`` printed it).
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+from . import BackendError, Progress, Result, Task, run_task
+
+RETRIES = 1  # a lost worker's task is run once more
+GRACE_S = 30.0  # after a stop request: how long running tasks get to return their checkpoints
+REPORT_S = 0.2
+
+
+def import_ray():
+    """``ray``, with usage statistics off (nothing leaves this machine) and, for a Ray started here,
+    its node address on the loopback interface."""
+    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
+    try:
+        import ray
+    except ImportError:
+        raise BackendError("--backend ray needs Ray: pip install 'animat[ray]'") from None
+    return ray
+
+
+class RayBackend:
+    """A Ray cluster at ``address`` (``HOST:PORT``, or ``auto``), else a local Ray of ``num_cpus`` CPUs."""
+
+    name = "ray"
+
+    def __init__(self, address: str | None = None, num_cpus: int | None = None):
+        self.address, self.num_cpus = address, num_cpus
+        self._owned = False
+
+    def connect(self):
+        """Join (or start) Ray; returns the ``ray`` module."""
+        if self.address is None:
+            # a Ray started here advertises 127.0.0.1, not this machine's network address; read at import
+            os.environ.setdefault("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")
+        ray = import_ray()
+        if ray.is_initialized():
+            return ray
+        quiet = {"include_dashboard": False, "logging_level": "ERROR", "log_to_driver": False}
+        try:
+            if self.address is not None:
+                ray.init(address=self.address, **quiet)
+            else:
+                from .local import default_workers
+
+                ray.init(num_cpus=self.num_cpus or default_workers(), **quiet)
+        except (ConnectionError, RuntimeError, ValueError) as exc:
+            where = f"at {self.address}" if self.address else "on this machine"
+            raise BackendError(f"--backend ray: cannot start or join a Ray cluster {where}: {exc}") from None
+        self._owned = True
+        return ray
+
+    def close(self) -> None:
+        if self._owned:
+            import ray
+
+            ray.shutdown()
+            self._owned = False
+
+    def run(self, tasks: list[Task], progress: Progress, holder: dict[str, Any]) -> list[Result]:
+        if not tasks:
+            return []
+        ray = self.connect()
+        try:
+            return self._run(ray, tasks, progress, holder)
+        finally:
+            self.close()
+
+    def _run(self, ray, tasks: list[Task], progress: Progress, holder: dict[str, Any]) -> list[Result]:
+        coordinator = ray.remote(num_cpus=0)(Coordinator).remote()
+        job_fn = ray.remote(max_retries=RETRIES, retry_exceptions=False)(run_remote)
+        docs: dict[int, Any] = {}
+        refs = {}
+        for i, t in enumerate(tasks):
+            doc = docs.setdefault(id(t.doc), ray.put(t.doc))
+            refs[job_fn.remote(doc, t.job, job_inputs(t), coordinator, os.getcwd())] = i
+        results: list[Result | None] = [None] * len(tasks)
+        deadline = None
+        while refs:
+            if holder["interrupt"] and deadline is None:
+                coordinator.halt.remote()
+                deadline = time.monotonic() + GRACE_S
+            if deadline is not None and time.monotonic() > deadline:
+                for ref in refs:
+                    ray.cancel(ref, force=True)
+                break
+            ready, _ = ray.wait(list(refs), num_returns=len(refs), timeout=REPORT_S)
+            for ref in ready:
+                i = refs.pop(ref)
+                results[i] = self._collect(ray, ref, tasks[i])
+            trials, ticks = ray.get(coordinator.take.remote())
+            if trials or ticks:
+                progress(trials, ticks)
+        return [r or Result(tasks[i], "interrupted") for i, r in enumerate(results)]
+
+    @staticmethod
+    def _collect(ray, ref, task: Task) -> Result:
+        from ..runs import atomic_write
+
+        try:
+            status, error, files = ray.get(ref)
+        except ray.exceptions.RayError as exc:  # the worker (or its node) was lost, RETRIES + 1 times
+            return Result(task, "failed", {"error": f"{type(exc).__name__}: {exc}", "traceback": ""})
+        for rel, data in files.items():
+            atomic_write(Path(task.out) / rel, data)
+        return Result(task, status, error)
+
+
+def job_inputs(task: Task) -> dict[str, bytes]:
+    """The files of the run directory a job reads: its checkpoint, when it is being resumed."""
+    rel = Path("checkpoints") / f"job-{task.job.index:04d}.npz"
+    path = Path(task.out) / rel
+    return {str(rel): path.read_bytes()} if path.exists() else {}
+
+
+class Coordinator:
+    """The actor between the driver and its tasks: progress totals, and the stop flag."""
+
+    def __init__(self):
+        self.trials = self.ticks = 0
+        self.stop = False
+
+    def add(self, trials: int, ticks: int) -> bool:
+        self.trials += trials
+        self.ticks += ticks
+        return self.stop
+
+    def take(self) -> tuple[int, int]:
+        out = (self.trials, self.ticks)
+        self.trials = self.ticks = 0
+        return out
+
+    def halt(self) -> None:
+        self.stop = True
+
+    def stopped(self) -> bool:
+        return self.stop
+
+
+def run_remote(doc, job, inputs: dict[str, bytes], coordinator, cwd: str) -> tuple[str, dict | None, dict]:
+    """The body of a Ray task: the job in a scratch directory; returns (status, error, files written)."""
+    import ray
+
+    from ..signals import new_holder, request_stop
+
+    if os.path.isdir(cwd):  # relative paths of the scenario (rule files) as the driver sees them
+        os.chdir(cwd)
+    holder = new_holder()
+    if ray.get(coordinator.stopped.remote()):
+        return "interrupted", None, {}
+    scratch = Path(tempfile.mkdtemp(prefix="animat-job-"))
+    pending: dict[str, Any] = {"trials": 0, "ticks": 0, "at": time.monotonic(), "ref": None}
+
+    def report() -> None:
+        ref = pending["ref"]
+        if ref is not None:
+            done, _ = ray.wait([ref], timeout=0)
+            if done and ray.get(ref):
+                request_stop(holder)
+        pending["ref"] = coordinator.add.remote(pending["trials"], pending["ticks"])
+        pending.update(trials=0, ticks=0, at=time.monotonic())
+
+    def progress(trials: int, ticks: int) -> None:
+        pending["trials"] += trials
+        pending["ticks"] += ticks
+        if time.monotonic() - pending["at"] > REPORT_S:
+            report()
+
+    try:
+        for rel, data in inputs.items():
+            (scratch / rel).parent.mkdir(parents=True, exist_ok=True)
+            (scratch / rel).write_bytes(data)
+        result = run_task(Task(doc, job, scratch), progress, holder)
+        report()
+        files = {str(p.relative_to(scratch)): p.read_bytes() for p in sorted(scratch.rglob("*"))
+                 if p.is_file() and not p.name.startswith(".")}
+        return result.status, result.error, files
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
