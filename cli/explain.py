@@ -27,23 +27,16 @@ def explain(
     out: Path | None = typer.Option(None, "-o", "--out", help="The picture: .svg or .png (default NAME.svg)."),
 ) -> None:
     """Draw a scenario's module graph (SVG/PNG); with --run, what each module read and emitted at one tick."""
-    from animat.cli.main import _load, _load_source
+    from animat.cli.main import _load, _open_run_dir
 
     if out is not None and out.suffix.lower() not in (".svg", ".png"):
         typer.echo(f"--out: {out} must end in .svg or .png", err=True)
         raise typer.Exit(2)
     if run_dir is not None:
-        from animat.runs import resume_source
-
         if set_:
             typer.echo("--set: a run directory's scenario is what was run; --set cannot change it", err=True)
             raise typer.Exit(2)
-        try:
-            source = resume_source(run_dir)
-        except OSError as exc:
-            typer.echo(f"{run_dir}: not a run directory ({exc.strerror})", err=True)
-            raise typer.Exit(2) from None
-        scenario = _load_source(source)
+        _, source, scenario = _open_run_dir(run_dir)
     elif file is None:
         typer.echo("give a scenario file (or --run DIR)", err=True)
         raise typer.Exit(2)

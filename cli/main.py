@@ -98,9 +98,14 @@ def _grid_sets(grid: list[str]) -> list[str]:
 
 def _execute(scenario, source: dict, out_dir: Path | None, resume: Path | None, workers, batch,
              quiet: bool, figures: bool) -> None:
-    from animat.rundir import RunDirError
+    from animat.rundir import RunDir, RunDirError
     from animat.runs import new_run_dir, run_scenario
 
+    if resume is not None:
+        try:  # a directory another process is running is refused before anything else is said of it
+            RunDir(resume).lock().unlock()
+        except RunDirError as exc:
+            _stop(str(exc))
     if resume is not None and _finished(resume):
         typer.echo(f"{resume}: already complete; nothing to resume (results: {resume / 'summary.json'})")
         raise typer.Exit(0)
