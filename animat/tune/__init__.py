@@ -67,7 +67,7 @@ def tune(plan: Plan, subjects: list[Subject], source: dict, out: Path, storage: 
     evaluate settings beside the process that runs the tuning (no confirmation, no table). ``workers``:
     confirm that many variants at once, in worker processes."""
     require_optuna()
-    from animat.runs import Interrupts
+    from animat.signals import Interrupts
 
     from .confirm import confirm
     from .outputs import draw_figures, write_trials
