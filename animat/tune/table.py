@@ -26,7 +26,7 @@ class Row:
     variant: str
     settings: int
     pruned: int
-    seconds: float
+    seconds: float  # every evaluation's wall time, an interrupted one's part included
     setting: dict[str, Any]
     edges: list[str]
     tuned: float
@@ -56,7 +56,7 @@ def make_rows(plan: Plan, subjects: list[Subject], studies: list, confirmations:
         edges = [p for p, v in c.setting.items() if at_edge(s.space[p], v)]
         paired = None if c is confirmations[0] else stats(np.asarray(c.values) - np.asarray(first))
         rows.append(Row(s.name, len(trials), sum(t.state == TrialState.PRUNED for t in trials),
-                        sum(float(t.user_attrs.get("seconds", 0.0)) for t in trials),
+                        sum(float(t.user_attrs.get("seconds", 0.0)) for t in study.get_trials(deepcopy=False)),
                         c.setting, edges, c.tuned, c.stats, paired))
     return rows
 
