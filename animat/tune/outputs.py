@@ -15,6 +15,11 @@ from animat.runs import atomic_write
 from .subject import Plan, Subject
 
 
+def short(path: str) -> str:
+    """A param path without the ``agent.modules.`` in front: ``critic.lr``, ``code.init.width``."""
+    return path.removeprefix("agent.modules.")
+
+
 def write_trials(study, subject: Subject, path: Path) -> None:
     """Every setting: its number, state, objective (a pruned one's last intermediate value), the
     tuning packs it ran, its wall time and its params."""
@@ -92,10 +97,13 @@ def draw_figures(study, subject: Subject, directions: str, out: Path) -> list[st
             ax.set_xticks(range(len(labels)), labels)
         ax.scatter(xs, [t.value for t in complete], c=[t.number for t in complete], cmap="viridis", s=12)
         if r.kind == "log":
+            from matplotlib.ticker import NullFormatter
+
             ax.set_xscale("log")
+            ax.xaxis.set_minor_formatter(NullFormatter())  # short log ranges would label every minor tick
         if r.kind != "choice":
             ax.set_xlim(*r.bounds)
-        ax.set_title(p.split(".")[-1] if p.count(".") < 4 else ".".join(p.split(".")[-2:]), fontsize=9)
+        ax.set_title(short(p), fontsize=9)
     for ax in list(axes.flat)[len(params):]:
         ax.axis("off")
     fig.suptitle(f"{subject.name}: objective against each param (colour: trial number)", fontsize=10)

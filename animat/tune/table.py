@@ -16,6 +16,7 @@ from animat.metrics import stats
 from animat.runs import atomic_write
 
 from .confirm import Confirmation
+from .outputs import short
 from .space import at_edge
 from .study import counted
 from .subject import Plan, Subject
@@ -32,10 +33,6 @@ class Row:
     tuned: float
     confirmed: dict
     paired: dict | None  # stats of (this − first) run by run; None for the first variant
-
-
-def short(path: str) -> str:
-    return path.split(".")[-1]
 
 
 def setting_text(setting: dict[str, Any], edges: list[str]) -> str:
