@@ -248,3 +248,13 @@ def test_join_evaluates_settings_of_the_same_study(tmp_path):
     assert joined.status == "complete" and joined.rows == []
     states = [t.state.name for t in _study_trials(outcome.path, "walk")]
     assert states == ["COMPLETE"] * 4
+
+
+def test_the_chapter_4_tuning_file_is_valid_with_one_space_for_three_variants():
+    path = Path(__file__).resolve().parents[2] / "scenarios" / "tune" / "ch4_x_task.yaml"
+    plan, subjects = load_plan(str(path), path.read_text(), [], [])
+    assert [s.name for s in subjects] == ["ch4-x-task", "ch4-x-task-variance-only", "ch4-x-task-priors"]
+    assert [s.skipped for s in subjects] == [["agent.modules.code.lr_scale"]] * 2 + [[]]
+    assert (plan.tune_seed, plan.confirm_seed, plan.confirm_runs, plan.spec.runs) == (1994, 1993, 10, 4)
+    assert subjects[0].narrowing(plan.spec.objective.where) == ["sweep.agent.modules.code.units=[8]"]
+    assert subjects[2].narrowing(plan.spec.objective.where) == []  # units: 8 is its fixed value
