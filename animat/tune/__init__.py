@@ -90,17 +90,22 @@ def tune(plan: Plan, subjects: list[Subject], source: dict, out: Path, storage: 
         return TuneOutcome(out, "interrupted")
     if join:
         return TuneOutcome(out, "complete")
-    for s, study, where in zip(subjects, studies, outs):
-        study.set_user_attr("objective", f"{plan.spec.objective.summary} {plan.spec.objective.metric}")
-        write_trials(study, s, where / "trials.csv")
-        draw_figures(study, s, plan.spec.objective.direction, where / "figures")
+    with Interrupts() as holder:  # a Ctrl-C while drawing: stop before the confirmations, exit 130
+        for s, study, where in zip(subjects, studies, outs):
+            study.set_user_attr("objective", f"{plan.spec.objective.summary} {plan.spec.objective.metric}")
+            write_trials(study, s, where / "trials.csv")
+            draw_figures(study, s, plan.spec.objective.direction, where / "figures")
+    if holder["interrupt"]:
+        return TuneOutcome(out, "interrupted")
     if workers > 1 and len(subjects) > 1:
         import multiprocessing as mp
         from concurrent.futures import ProcessPoolExecutor
 
-        with ProcessPoolExecutor(min(workers, len(subjects)), mp_context=mp.get_context("spawn")) as pool:
-            confirmations = list(pool.map(_confirm, [plan] * len(subjects), subjects, [storage] * len(subjects),
-                                          outs))
+        with Interrupts() as holder, ProcessPoolExecutor(min(workers, len(subjects)),
+                                                         mp_context=mp.get_context("spawn")) as pool:
+            futures = [pool.submit(_confirm, plan, s, storage, where) for s, where in zip(subjects, outs)]
+            holder["pids"] = list(pool._processes)  # a SIGINT of this process alone reaches the workers too
+            confirmations = [f.result() for f in futures]
     else:
         confirmations = [confirm(plan, s, study, where, progress) for s, study, where in zip(subjects, studies, outs)]
     if any(c.status == "interrupted" for c in confirmations):
