@@ -1,9 +1,18 @@
 """YAML loading that remembers where every node came from.
 
-The file is read with PyYAML's safe loader (no Python tags). The result is plain
-Python data plus two maps from a key path to its position: one for the value
-and one for the key, so "unknown key" points at the key and "expected a number"
-points at the value.
+The file is read with PyYAML's safe loader (libyaml's C parser where it is
+installed: a 100,000-item list parses in a fraction of a second instead of tens
+of seconds), and only plain data is accepted: every tag other than the standard
+scalar, mapping and sequence tags is refused (python tags above all, on scalars,
+mappings and sequences alike). The result is plain Python data plus two maps
+from a key path to its position: one for the value and one for the key, so
+"unknown key" points at the key and "expected a number" points at the value.
+
+Text that cannot be data is a located problem, never a traceback: bytes that
+are not UTF-8, non-printable characters, a scalar its explicit tag cannot read
+(``!!float abc``), an alias that contains itself, nesting deeper than
+:data:`MAX_DEPTH`, more than :data:`MAX_VALUES` values once aliases are
+expanded (a "billion laughs"), a list longer than :data:`MAX_LIST`.
 """
 
 from __future__ import annotations
@@ -20,19 +29,50 @@ from .errors import Path, Problem, ScenarioError
 Mark = tuple[str, int, int]  # file, line (1-based), column (1-based)
 DOTTED_KEYS = ("sweep", "quick")  # top-level mappings keyed by dotted param paths
 
+MAX_DEPTH = 50  # nested mappings/lists; the shipped scenarios need 8
+MAX_VALUES = 1_000_000  # values in a document after alias expansion
+MAX_LIST = 100_000  # items in one list
+
+_TAG = "tag:yaml.org,2002:"
+SCALAR_TAGS = {_TAG + t for t in ("str", "int", "float", "bool", "null", "timestamp")}
+COLLECTION_TAGS = {_TAG + "map", _TAG + "seq"}
+_FLOAT = re.compile(r"^[-+]?[0-9][0-9_]*(?:\.[0-9_]*)?[eE][-+]?[0-9]+$")
+
 
 class SafeLoader(yaml.SafeLoader):
     """PyYAML's safe loader, reading ``1e-6`` as a number as YAML 1.2 does (YAML 1.1 wants ``1.0e-6``:
     a learning rate written the way everyone writes it would otherwise arrive as a string)."""
 
 
-SafeLoader.add_implicit_resolver(
-    "tag:yaml.org,2002:float", re.compile(r"^[-+]?[0-9][0-9_]*(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"), list("-+0123456789"))
+SafeLoader.add_implicit_resolver("tag:yaml.org,2002:float", _FLOAT, list("-+0123456789"))
+
+if getattr(yaml, "__with_libyaml__", False):
+    class FastLoader(yaml.CSafeLoader):
+        """The same loader over libyaml's C parser (same nodes, same marks)."""
+
+    FastLoader.add_implicit_resolver("tag:yaml.org,2002:float", _FLOAT, list("-+0123456789"))
+else:  # pragma: no cover - PyYAML built without libyaml
+    FastLoader = SafeLoader
 
 
 def parse_value(text: str) -> Any:
-    """One YAML value, read as the scenario loader reads it (``--set`` values, rule files)."""
-    return yaml.load(text, Loader=SafeLoader)
+    """One YAML value (a ``--set`` value), read as the scenario loader reads a file: plain data only.
+    Text that is not YAML raises ``yaml.YAMLError``; a value that is not plain data (a tag, a bad
+    scalar) a :class:`ScenarioError` whose problems are at ``<value>``."""
+    root = _compose(text, FastLoader)
+    if root is None:
+        return None
+    doc = Document("<value>", None)
+    problems: list[Problem] = []
+    builder = _Builder(FastLoader(""), doc, problems)
+    try:
+        _check_size(root, "<value>")
+        value = builder.build(root, (), 0)
+    except _TooMany as exc:
+        problems.append(exc.problem)
+    if problems:
+        raise ScenarioError(problems)
+    return value
 
 
 @dataclass
@@ -71,14 +111,53 @@ def _mark(file: str, node: yaml.Node) -> Mark:
 
 
 def load_text(text: str, file: str = "<string>") -> Document:
-    """Parse YAML text into a :class:`Document`; syntax errors become a :class:`ScenarioError`."""
-    loader = SafeLoader(text)
+    """Parse YAML text into a :class:`Document`; every problem becomes a located :class:`ScenarioError`."""
+    doc = Document(file, None)
+    problems: list[Problem] = []
     try:
-        root = loader.get_single_node()
-        doc = Document(file, None)
-        problems: list[Problem] = []
-        doc.data = _build(loader, root, (), doc, problems) if root is not None else {}
-    except yaml.MarkedYAMLError as exc:
+        root = _compose(text, FastLoader)
+    except yaml.YAMLError as exc:
+        err = exc
+        if FastLoader is not SafeLoader and len(text) < 200_000:
+            try:  # PyYAML's own messages say more ("but got ':'") than libyaml's; errors are rare
+                _compose(text, SafeLoader)
+            except yaml.YAMLError as slow:
+                err = slow
+            except RecursionError:
+                pass
+        raise ScenarioError([_yaml_problem(err, text, file)]) from None
+    except RecursionError:  # the pure-Python composer on deep nesting
+        raise ScenarioError([_too_deep(text, file)]) from None
+    builder = _Builder(FastLoader(""), doc, problems)
+    try:
+        if root is not None and "*" in text:  # only aliases can make a document larger than its text
+            _check_size(root, file)
+        doc.data = builder.build(root, (), 0) if root is not None else {}
+    except _TooMany as exc:
+        problems.append(exc.problem)
+    finally:
+        builder.loader.dispose()
+    if problems:
+        raise ScenarioError(problems)
+    return doc
+
+
+def _compose(text: str, cls: type) -> yaml.Node | None:
+    loader = cls(text)
+    try:
+        return loader.get_single_node()
+    finally:
+        loader.dispose()
+
+
+def _yaml_problem(exc: yaml.YAMLError, text: str, file: str) -> Problem:
+    if isinstance(exc, yaml.reader.ReaderError):
+        line, col = _position(text, exc.position, exc)
+        char = exc.character
+        code = f"#x{ord(char):04x}" if isinstance(char, str) else f"#x{char:02x}"
+        return Problem(file, line, col, "yaml", f"non-printable character {code} is not allowed in YAML "
+                       "(inside double quotes, write it as an escape such as \\x07)")
+    if isinstance(exc, yaml.MarkedYAMLError):
         mark = exc.problem_mark or exc.context_mark
         line, col = (mark.line + 1, mark.column + 1) if mark else (1, 1)
         what = exc.problem or "invalid YAML"
@@ -87,23 +166,96 @@ def load_text(text: str, file: str = "<string>") -> Document:
             if exc.context_mark is not None:
                 what += f" at line {exc.context_mark.line + 1}, column {exc.context_mark.column + 1}"
             what += ")"
-        raise ScenarioError([Problem(file, line, col, "yaml", what)]) from None
-    except yaml.YAMLError as exc:  # pragma: no cover - unmarked errors are rare
-        raise ScenarioError([Problem(file, 1, 1, "yaml", str(exc))]) from None
+        return Problem(file, line, col, "yaml", what)
+    return Problem(file, 1, 1, "yaml", str(exc))  # pragma: no cover - unmarked errors are rare
+
+
+def _position(text: str, position: int, exc: yaml.reader.ReaderError) -> tuple[int, int]:
+    """(line, column) of a reader error; libyaml counts bytes of the UTF-8 text, PyYAML characters."""
+    if exc.encoding is not None or FastLoader is not SafeLoader:
+        head = text.encode("utf-8")[:position].decode("utf-8", errors="ignore")
+        if len(head) > len(text) or not text.startswith(head):
+            head = text[:position]
+    else:
+        head = text[:position]
+    return head.count("\n") + 1, len(head) - (head.rfind("\n") + 1) + 1
+
+
+def _too_deep(text: str, file: str) -> Problem:
+    """Where nesting first goes deeper than MAX_DEPTH (the events are read iteratively)."""
+    depth, loader = 0, SafeLoader(text)
+    try:
+        while loader.check_event():
+            ev = loader.get_event()
+            if isinstance(ev, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
+                depth += 1
+                if depth > MAX_DEPTH + 1:  # the root is depth 0 to the builder
+                    m = ev.start_mark
+                    return Problem(file, m.line + 1, m.column + 1, "yaml", f"nested deeper than {MAX_DEPTH} levels")
+            elif isinstance(ev, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
+                depth -= 1
+    except yaml.YAMLError as exc:
+        return _yaml_problem(exc, text, file)
     finally:
         loader.dispose()
-    if problems:
-        raise ScenarioError(problems)
-    return doc
+    return Problem(file, 1, 1, "yaml", f"nested deeper than {MAX_DEPTH} levels")  # pragma: no cover
+
+
+def _check_size(root: yaml.Node, file: str) -> None:
+    """Refuse a document of more than MAX_VALUES values once aliases are expanded, before expanding
+    them: sizes are counted once per distinct node (a loop counts as one value, reported later)."""
+    sizes: dict[int, int] = {}
+    visiting: set[int] = set()
+    stack: list[tuple[yaml.Node, bool]] = [(root, False)]
+    while stack:  # iterative post-order: no recursion however deep
+        node, done = stack.pop()
+        key = id(node)
+        if done:
+            visiting.discard(key)
+            sizes[key] = min(1 + sum(sizes.get(id(c), 1) for c in _children(node)), MAX_VALUES + 1)
+        elif key not in sizes and key not in visiting:
+            visiting.add(key)
+            stack.append((node, True))
+            stack.extend((c, False) for c in _children(node))
+    if sizes[id(root)] <= MAX_VALUES:
+        return
+    node = root
+    while not isinstance(node, yaml.ScalarNode):  # down to where the expansion happens
+        big = [c for c in _children(node) if sizes.get(id(c), 1) > MAX_VALUES]
+        if len(big) != 1:
+            break
+        node = big[0]
+    raise _TooMany(Problem(file, *_mark(file, node)[1:], "yaml", f"more than {MAX_VALUES:,} values once aliases "
+                           "are expanded (the limit): an alias that repeats a large anchor many times?"))
+
+
+def _children(node: yaml.Node) -> list:
+    if isinstance(node, yaml.ScalarNode):
+        return []
+    if isinstance(node, yaml.MappingNode):
+        return [c for kv in node.value for c in kv]
+    return list(node.value)
+
+
+class _TooMany(Exception):
+    def __init__(self, problem: Problem):
+        self.problem = problem
 
 
 def read_file(path: str) -> str:
-    """A scenario (or rule) file's text; a file that cannot be read is a located error too."""
+    """A scenario (or rule) file's text; a file that cannot be read, or is not UTF-8, is a located error too."""
     try:
-        with open(path, encoding="utf-8") as fh:
-            return fh.read()
+        with open(path, "rb") as fh:
+            data = fh.read()
     except OSError as exc:
         raise ScenarioError([Problem(str(path), 1, 1, "file", f"cannot read: {exc.strerror}")]) from None
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        head = data[:exc.start].decode("utf-8", errors="replace")
+        line, col = head.count("\n") + 1, len(head) - (head.rfind("\n") + 1) + 1
+        raise ScenarioError([Problem(str(path), line, col, "file", f"not UTF-8 text: byte 0x{data[exc.start]:02x} "
+                                     "cannot start or continue a character (save the file as UTF-8)")]) from None
 
 
 def load_file(path: str) -> Document:
@@ -111,21 +263,81 @@ def load_file(path: str) -> Document:
     return load_text(read_file(path), str(path))
 
 
-def _build(loader: yaml.SafeLoader, node: yaml.Node, path: Path, doc: Document, problems: list) -> Any:
-    doc.values[path] = _mark(doc.file, node)
-    if isinstance(node, yaml.MappingNode):
+class _Builder:
+    """Nodes to plain data with marks, refusing what is not plain data (see the module docstring)."""
+
+    def __init__(self, loader, doc: Document, problems: list):
+        self.loader, self.doc, self.problems = loader, doc, problems
+        self.values = 0
+        self.open: set[int] = set()  # the nodes being built: an alias back to one is a loop
+
+    def problem(self, node: yaml.Node, path: Path, message: str) -> None:
+        self.problems.append(Problem(self.doc.file, *_mark(self.doc.file, node)[1:], _dot(path) if path else "yaml",
+                                     message))
+
+    def build(self, node: yaml.Node, path: Path, depth: int) -> Any:
+        doc = self.doc
+        self.values += 1
+        if self.values > MAX_VALUES:
+            raise _TooMany(Problem(doc.file, *_mark(doc.file, node)[1:], "yaml", f"more than {MAX_VALUES:,} values "
+                                   "once aliases are expanded (the limit; an alias that repeats a large anchor "
+                                   "many times?)"))
+        if depth > MAX_DEPTH:
+            raise _TooMany(Problem(doc.file, *_mark(doc.file, node)[1:], "yaml",
+                                   f"nested deeper than {MAX_DEPTH} levels"))
+        doc.values[path] = _mark(doc.file, node)
+        if isinstance(node, yaml.ScalarNode):
+            return self.scalar(node, path)
+        if node.tag not in COLLECTION_TAGS:
+            self.problem(node, path, f"the tag {_short(node.tag)} is not allowed: a scenario holds plain data "
+                         "(mappings, lists, strings, numbers, booleans, null)")
+            return None
+        if id(node) in self.open:
+            self.problem(node, path, "an alias refers to the anchor that contains it (a loop)")
+            return None
+        self.open.add(id(node))
+        try:
+            if isinstance(node, yaml.MappingNode):
+                return self.mapping(node, path, depth)
+            if len(node.value) > MAX_LIST:
+                self.problem(node, path, f"a list of {len(node.value):,} items; the limit is {MAX_LIST:,}")
+                return None
+            return [self.build(item, path + (i,), depth + 1) for i, item in enumerate(node.value)]
+        finally:
+            self.open.discard(id(node))
+
+    def scalar(self, node: yaml.ScalarNode, path: Path) -> Any:
+        if node.tag not in SCALAR_TAGS:
+            self.problem(node, path, f"the tag {_short(node.tag)} is not allowed: a scenario holds plain data "
+                         "(strings, numbers, booleans, null)")
+            return None
+        try:
+            return self.loader.yaml_constructors[node.tag](self.loader, node)
+        except (yaml.YAMLError, ValueError, KeyError, TypeError, OverflowError):
+            self.problem(node, path, f"{node.value!r} cannot be read as {_short(node.tag)}")
+            return None
+
+    def mapping(self, node: yaml.MappingNode, path: Path, depth: int) -> dict:
+        doc, loader = self.doc, self.loader
         merged = getattr(node, "animat_merged", None)
         if merged is None:  # an alias revisits the same node, already flattened: count it once
             explicit = sum(1 for k, _ in node.value if k.tag != "tag:yaml.org,2002:merge")
-            loader.flatten_mapping(node)  # YAML merge keys (<<) come first, explicit keys after
+            try:
+                loader.flatten_mapping(node)  # YAML merge keys (<<) come first, explicit keys after
+            except yaml.YAMLError as exc:
+                self.problem(node, path, exc.problem or str(exc))
+                return {}
             merged = node.animat_merged = len(node.value) - explicit
         out: dict = {}
         from_merge: set = set()
         for i, (key_node, value_node) in enumerate(node.value):
-            key = loader.construct_object(key_node, deep=True)
+            if not isinstance(key_node, yaml.ScalarNode):
+                self.problem(key_node, path, "mapping keys must be plain scalars")
+                continue
+            key = self.scalar(key_node, path)
             if not isinstance(key, (str, int, float, bool)):
-                problems.append(Problem(doc.file, *_mark(doc.file, key_node)[1:], "yaml",
-                                        "mapping keys must be plain scalars"))
+                if key is not None or key_node.tag in SCALAR_TAGS:
+                    self.problem(key_node, path, "mapping keys must be plain scalars")
                 continue
             key = str(key) if not isinstance(key, str) else key
             sub = path + (key,)
@@ -136,15 +348,15 @@ def _build(loader: yaml.SafeLoader, node: yaml.Node, path: Path, doc: Document, 
             elif key in from_merge:
                 from_merge.discard(key)  # an explicit key overrides a merged one
             elif key in out:
-                problems.append(Problem(doc.file, *_mark(doc.file, key_node)[1:], _dot(sub),
-                                        f"duplicate key '{key}'"))
+                self.problem(key_node, sub, f"duplicate key '{key}'")
                 continue
             doc.keys[sub] = _mark(doc.file, key_node)
-            out[key] = _build(loader, value_node, sub, doc, problems)
+            out[key] = self.build(value_node, sub, depth + 1)
         return out
-    if isinstance(node, yaml.SequenceNode):
-        return [_build(loader, item, path + (i,), doc, problems) for i, item in enumerate(node.value)]
-    return loader.construct_object(node, deep=True)
+
+
+def _short(tag: str) -> str:
+    return "!!" + tag[len(_TAG):] if tag.startswith(_TAG) else tag
 
 
 def _dot(path: Path) -> str:
@@ -175,11 +387,17 @@ def apply_overrides(doc: Document, overrides: list[str]) -> Document:
         try:
             value = parse_value(raw) if raw.strip() else ""
         except yaml.YAMLError:
-            value = raw
+            value = raw  # not YAML: the text itself (a string with a colon, say)
+        except ScenarioError as exc:
+            problems.append(Problem("--set", n, len(key) + 2, key, exc.problems[0].message))
+            continue
         node = doc.data
         ok = True
+        created = []  # mappings the override makes: their marks are the --set's too
         for i, part in enumerate(parts[:-1]):
             if isinstance(node, dict):
+                if part not in node:
+                    created.append(tuple(parts[: i + 1]))
                 node = node.setdefault(part, {})
             elif isinstance(node, list) and isinstance(part, int) and part < len(node):
                 node = node[part]
@@ -203,8 +421,9 @@ def apply_overrides(doc: Document, overrides: list[str]) -> Document:
         for marks in (doc.values, doc.keys):
             for p in [p for p in marks if p[: len(full)] == full]:
                 del marks[p]
-        doc.values[full] = mark
-        doc.keys[full] = ("--set", n, 1)
+        for p in [*created, full]:
+            doc.values[p] = mark
+            doc.keys[p] = ("--set", n, 1)
     if problems:
         raise ScenarioError(problems)
     return doc

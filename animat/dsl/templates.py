@@ -51,10 +51,22 @@ def builtin_dir() -> Path:
     return Path(animat.behaviours.__file__).resolve().parent / "templates"
 
 
-def _locate(name: str, scenario_file: str) -> Path:
-    if name.endswith((".yaml", ".yml")):
-        return (Path(scenario_file).resolve().parent / name) if scenario_file[:1] != "<" else Path(name)
-    return builtin_dir() / f"{name}.yaml"
+def _locate(name: str, scenario_file: str) -> tuple[Path | None, str]:
+    """(the template file, "") or (None, why not): a name is a shipped template, a .yaml path one
+    inside the scenario's folder; either must resolve (symlinks followed) inside its folder."""
+    relative = name.endswith((".yaml", ".yml"))
+    where = "the scenario's folder" if relative else "the shipped templates"
+    try:
+        if relative:
+            folder, file = (Path(scenario_file) if scenario_file[:1] != "<" else Path("x")).resolve().parent, name
+        else:
+            folder, file = builtin_dir(), f"{name}.yaml"
+        resolved = (folder / file).resolve()
+    except (OSError, RuntimeError):  # a symlink loop (RuntimeError before Python 3.13)
+        return None, f"cannot resolve '{name}' (a symlink loop?)"
+    if not resolved.is_relative_to(folder):
+        return None, f"'{name}' is outside {where} ({folder}); a template must be inside it"
+    return resolved, ""
 
 
 def expand_uses(doc: Document) -> Document:
@@ -102,7 +114,10 @@ def _expand(doc: Document, inst: str, entry: dict, base: tuple, problems: list):
     if not isinstance(name, str) or not name:
         problems.append(doc.problem(base + ("use",), "expected a template name (local_navigation) or a .yaml path"))
         return None
-    path = _locate(name, doc.file)
+    path, why = _locate(name, doc.file)
+    if path is None:
+        problems.append(doc.problem(base + ("use",), why))
+        return None
     if not path.is_file():
         known = sorted(p.stem for p in builtin_dir().glob("*.yaml"))
         hint = suggest(name, known)

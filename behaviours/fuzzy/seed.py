@@ -57,7 +57,10 @@ def _resolve(value: str, info: ValidationInfo) -> str:
     path = Path(value).expanduser()
     if not path.is_absolute():
         path = Path(base or ".") / path
-    path = path.resolve()
+    try:
+        path = path.resolve()
+    except (OSError, RuntimeError):  # RuntimeError: a symlink loop (Python < 3.13)
+        raise ValueError(f"cannot read rule file {path}: a symlink loop") from None
     if not path.is_file():
         raise ValueError(f"cannot read rule file {path}: no such file")
     rule_base(str(path))
