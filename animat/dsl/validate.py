@@ -17,6 +17,7 @@ from pydantic import BaseModel, ValidationError
 
 from ..module import resolve
 from .errors import Problem, ScenarioError, dotted, suggest
+from .limits import cells_problem, nonfinite_params, nonfinite_values, size_problems
 from .loader import Document, apply_overrides, load_file, load_text
 from .schema import ScenarioSpec
 from .templates import expand_uses
@@ -118,11 +119,14 @@ def validate(doc: Document, axes: list[str] | None = None) -> Scenario:
     if not isinstance(doc.data, dict):
         raise ScenarioError([doc.problem((), "expected a mapping of scenario keys (name, world, agent, ...)")])
     doc = expand_uses(doc)  # use: templates become ordinary modules first (DESIGN §6)
+    problems += nonfinite_values(doc)
     try:
         spec = ScenarioSpec.model_validate(doc.data)
     except ValidationError as exc:
-        problems = pydantic_problems(exc, doc, (), ScenarioSpec)
-        raise ScenarioError(problems + _component_problems(doc)) from None
+        problems += pydantic_problems(exc, doc, (), ScenarioSpec)
+        raise ScenarioError(_said_once(problems + _component_problems(doc))) from None
+    if (too_many := cells_problem(spec, doc)) is not None:
+        problems.append(too_many)
 
     plugins = spec.plugins
     world_cls = world_params = None
@@ -158,7 +162,7 @@ def validate(doc: Document, axes: list[str] | None = None) -> Scenario:
         if params is not None:
             module_classes[name], module_params[name] = cls, params
     if problems:
-        raise ScenarioError(problems)
+        raise ScenarioError(_said_once(problems))
 
     from ..graph import build_graph  # here, not at import: graph imports the dsl's errors
 
@@ -168,13 +172,21 @@ def validate(doc: Document, axes: list[str] | None = None) -> Scenario:
     problems += gproblems
     if graph is not None:
         problems += _check_refs(spec, graph, world_cls, doc, list(spec.sweep) if axes is None else axes)
+        problems += size_problems(spec, graph, doc)
     if problems:
-        raise ScenarioError(problems)
+        raise ScenarioError(_said_once(problems))
     scenario = Scenario(doc, spec, world_cls, world_params, phase_world_params, module_classes,
                         module_params, graph)
     if spec.sweep:
         scenario.cells = _cells(scenario, doc)
     return scenario
+
+
+def _said_once(problems: list[Problem]) -> list[Problem]:
+    """A non-finite number another check also refused (``lam: .nan`` is above 1 too) is said once."""
+    marks = {(p.file, p.line, p.col) for p in problems if not p.message.startswith("expected a finite number")}
+    return [p for p in problems if not (p.message.startswith("expected a finite number")
+                                        and (p.file, p.line, p.col) in marks)]
 
 
 def _component_problems(doc: Document) -> list[Problem]:
@@ -206,7 +218,7 @@ def _params(cls, raw: dict, doc: Document, path: tuple, problems: list, only: se
     directory (the validation context ``{"base": dir}``), and problems inside such a file (a
     ScenarioError raised by its validator) are reported at that file's own lines."""
     try:
-        return cls.Params.model_validate(raw, context={"base": str(Path(doc.file).parent)})
+        params = cls.Params.model_validate(raw, context={"base": str(Path(doc.file).parent)})
     except ScenarioError as exc:
         problems.extend(exc.problems)
         return None
@@ -218,6 +230,13 @@ def _params(cls, raw: dict, doc: Document, path: tuple, problems: list, only: se
                      and p.path[len(prefix):].split(".")[0].split("[")[0] in only] or found
         problems.extend(found)
         return None
+    bad = nonfinite_params(params, doc, path)
+    if only is not None:
+        prefix = dotted(path) + "."
+        bad = [p for p in bad if p.path[len(prefix):].split(".")[0].split("[")[0] in only]
+    seen = {(p.file, p.line, p.col) for p in problems}
+    problems.extend(p for p in bad if (p.file, p.line, p.col) not in seen)  # .nan in the YAML: said once
+    return None if bad else params
 
 
 def _check_refs(spec: ScenarioSpec, graph: Graph, world_cls, doc: Document, axes: list[str]) -> list[Problem]:
