@@ -44,11 +44,14 @@ class In:
 
 @dataclass(frozen=True)
 class Out:
-    """An output port, written in place every tick into a preallocated ``(B, *shape)`` array."""
+    """An output port, written in place every tick into a preallocated ``(B, *shape)`` array.
+    ``finite=False``: NaN or ±inf are meaningful values of the port (a sentinel such as "no contact"),
+    so the run-time guard (:mod:`animat.scheduler`) does not stop a run for them."""
 
     shape: Shape = ()
     dtype: Any = np.float64
     doc: str = ""
+    finite: bool = True
 
 
 class Params(BaseModel):

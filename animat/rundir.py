@@ -187,9 +187,16 @@ class Checkpoint:
     def cell(self) -> int | None:
         return int(self.arrays["meta/cell"]) if "meta/cell" in self.arrays else None
 
-    def set_meta(self, status: str, runs: list[int], cell: int) -> None:
+    @property
+    def failure(self) -> str | None:
+        """Why a ``failed`` job stopped (the NaN/inf guard's message)."""
+        return str(self.arrays["meta/failure"]) if "meta/failure" in self.arrays else None
+
+    def set_meta(self, status: str, runs: list[int], cell: int, failure: str | None = None) -> None:
         self.arrays["meta/status"] = np.array(status)
         self.arrays["meta/runs"], self.arrays["meta/cell"] = np.array(runs), np.array(cell)
+        if failure is not None:
+            self.arrays["meta/failure"] = np.array(failure)
 
     def records(self) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
         """(metric columns, probes) recorded so far."""

@@ -45,7 +45,8 @@ from .rundir import (  # noqa: F401 - Job, plan_jobs, load_npz, atomic_write: th
 
 
 def run_job(doc: Document, job: Job, out: Path, progress=None, holder: dict | None = None) -> str:
-    """Run (or resume) one job in this process; returns ``complete`` or ``interrupted``."""
+    """Run (or resume) one job in this process; returns ``complete``, ``interrupted`` or ``failed``
+    (a port became NaN or inf: the checkpoint holds the state then and why, under ``meta/failure``)."""
     from .scheduler import Simulation
 
     rd = RunDir(out)
@@ -62,26 +63,27 @@ def run_job(doc: Document, job: Job, out: Path, progress=None, holder: dict | No
         if holder.get("interrupt"):
             sim.interrupt = True
     finished = sim.run()
-    status = "complete" if finished else "interrupted"
+    status = "complete" if finished else "failed" if sim.failure else "interrupted"
     state = sim.state_dict()
-    state.set_meta(status, job.runs, job.cell)
+    state.set_meta(status, job.runs, job.cell, failure=sim.failure)
     state.save(ckpt)
     if finished:
         Part.save(rd.part(job), sim.recorder.table(), sim.recorder.probe_arrays())
     return status
 
 
-def _job_rows(out: Path, job: Job) -> tuple[dict | None, dict, bool]:
-    """(table, probes, complete) of a job from its part, else from its interrupted checkpoint."""
+def _job_rows(out: Path, job: Job) -> tuple[dict | None, dict, bool, str | None]:
+    """(table, probes, complete, failure) of a job from its part, else from its unfinished checkpoint."""
     rd = RunDir(out)
     part, ckpt = rd.part(job), rd.checkpoint(job)
     if part.exists():
         cols, probes = Part.load(part)
-        return cols, probes, True
+        return cols, probes, True, None
     if ckpt.exists():
-        cols, probes = Checkpoint.load(ckpt).records()
-        return cols, probes, False
-    return None, {}, False
+        state = Checkpoint.load(ckpt)
+        cols, probes = state.records()
+        return cols, probes, False, state.failure if state.status == "failed" else None
+    return None, {}, False, None
 
 
 # ----------------------------------------------------------------------------- the run directory
@@ -123,9 +125,11 @@ class Outcome:
 
     @property
     def exit_code(self) -> int:
+        """0 complete and every expect passed; 1 an expect failed, or the run failed (a port became
+        NaN or inf: ``summary.json`` has ``status: failed`` and ``failure``); 130 interrupted."""
         if self.status == "interrupted":
             return 130
-        return 1 if self.failed else 0
+        return 1 if self.failed or self.status == "failed" else 0
 
 
 def run_scenario(scenario: Scenario, source: dict, out: Path, workers: int | None = None,
@@ -164,15 +168,19 @@ def finish(scenario: Scenario, jobs: list[Job], out: Path, status: str, figures:
     cells = scenario.cells or [{}]
     tables: dict[int, list] = {c: [] for c in range(len(cells))}
     probes: dict[str, list] = {}
-    complete = True
+    complete, failures = True, []
     for job in jobs:
-        cols, pr, done = _job_rows(out, job)
+        cols, pr, done, failure = _job_rows(out, job)
         complete &= done
+        if failure:
+            failures.append(failure)
         if cols is not None:
             tables[job.cell].append(cols)
             for k, v in pr.items():
                 probes.setdefault(f"cell{job.cell}/{k}" if scenario.cells else k, []).append(v)
-    if not complete and status == "complete":
+    if failures:
+        status = "failed"
+    elif not complete and status == "complete":
         status = "interrupted"
     merged = {c: merge_tables(t) for c, t in tables.items() if t}
     rd = RunDir(out)
@@ -181,6 +189,8 @@ def finish(scenario: Scenario, jobs: list[Job], out: Path, status: str, figures:
     if probes:
         atomic_savez(rd.probes_npz, probes)
     summary = summarise(scenario, merged, status)
+    if failures:
+        summary["failure"] = failures
     summary["elapsed_s"] = round(elapsed, 3)
     atomic_write(rd.summary_json, json.dumps(_clean(summary), indent=2))  # before any figure
     if figures and merged:

@@ -40,6 +40,8 @@ from .module import BuildContext, StepContext
 from .rundir import Checkpoint
 from .seeds import RunStreams
 
+GUARD_EVERY = 64  # ticks between two looks for NaN/inf in the output ports
+
 
 @dataclass
 class Phase:
@@ -109,6 +111,10 @@ class Simulation:
         self.streaks = [z() for _ in range(max((len(p.stops) for p in self.phases), default=0))]
         self.interrupt = False
         self.progress = None  # callable(trials_done_delta, ticks_delta) or None
+        self.failure: str | None = None  # why the run stopped: a port became NaN or inf
+        self._guarded = [(cname, port, arr) for cname, comp in {"world": self.world, **self.modules}.items()
+                         for port, arr in comp.out.items()
+                         if arr.dtype.kind in "fc" and getattr(getattr(comp, "outputs", {}).get(port), "finite", True)]
 
     def port_array(self, ref: Ref) -> np.ndarray:
         src = self.world.out[ref.port] if ref.module == "world" else self.modules[ref.module].out[ref.port]
@@ -122,7 +128,10 @@ class Simulation:
     # ------------------------------------------------------------------ running
 
     def run(self) -> bool:
-        """Run (or continue) every phase; False when interrupted at a tick boundary."""
+        """Run (or continue) every phase; False when interrupted at a tick boundary, or stopped by
+        the NaN/inf guard (then ``failure`` says why)."""
+        if self.failure is not None:
+            return False
         while self.phase < len(self.phases):
             if not self.in_phase:
                 self._start_phase()
@@ -168,6 +177,7 @@ class Simulation:
         progress, ticks0 = self.progress, self.ticks
         ended, advance = np.zeros(self.B, bool), np.zeros(self.B, bool)
         cut = world.out.get("truncated")  # a world's own time limit (Gymnasium's truncated)
+        check_at = self.ticks + GUARD_EVERY
         while active.any():
             for step, x in plan:
                 step(x, ctx)
@@ -193,6 +203,10 @@ class Simulation:
             for flag, count in events:
                 count += advance & flag
             self.ticks += 1
+            if self.ticks >= check_at:
+                check_at = self.ticks + GUARD_EVERY
+                if not self._finite():
+                    return False
             if self.interrupt:
                 return False
             if progress is not None and self.ticks - ticks0 >= 200:
@@ -200,6 +214,28 @@ class Simulation:
                 ticks0 = self.ticks
         if progress is not None:
             progress(0, self.ticks - ticks0)
+        return self._finite()
+
+    def _finite(self) -> bool:
+        """The NaN/inf guard: every float output port (but those declared ``finite=False``) holds
+        finite numbers; otherwise ``failure`` says which module, port, run and tick, and the run stops.
+        A sum is one pass in C; only a non-finite sum (or an overflow) looks at the elements."""
+        for cname, port, arr in self._guarded:
+            total = arr.sum()
+            if total - total == 0:  # finite (inf - inf and nan - nan are nan)
+                continue
+            bad = ~np.isfinite(arr.reshape(self.B, -1)).all(axis=1) if arr.ndim else None
+            if bad is None or not bad.any():
+                continue  # the sum overflowed; every value is finite
+            row = int(np.flatnonzero(bad)[0])
+            value = arr.reshape(self.B, -1)[row]
+            what = "NaN" if np.isnan(value).any() else "inf"
+            phase = self.phases[self.phase]
+            self.failure = (f"{what} in {cname}.{port} of run {int(self.runs[row])} at tick {self.ticks} (phase "
+                            f"{phase.name}, trial {int(self.ctx.trial[row]) + 1}); output ports are checked every "
+                            f"{GUARD_EVERY} ticks and at the end of each phase, so it appeared after tick "
+                            f"{max(self.ticks - GUARD_EVERY, 0)}")
+            return False
         return True
 
     def _end_trials(self, ended: np.ndarray, ph: Phase) -> None:

@@ -1,6 +1,6 @@
 """``animat``: run, validate and inspect scenarios.
 
-Exit codes: 0 ok, 1 an ``expect`` failed, 2 invalid input, 130 interrupted.
+Exit codes: 0 ok, 1 an ``expect`` failed or the run failed (NaN/inf in a port), 2 invalid input, 130 interrupted.
 Heavy imports (numpy, matplotlib) happen inside the commands so ``--help`` is fast.
 """
 
@@ -124,6 +124,10 @@ def _closing_table(outcome, quiet: bool) -> None:
         console.print(t)
     if outcome.status == "interrupted":
         console.print(f"interrupted: resume with  animat run --resume {outcome.path}")
+    elif outcome.status == "failed":
+        for why in s.get("failure", []):
+            typer.echo(f"failed: {why}", err=True)
+        typer.echo(f"the state at that tick is in {outcome.path / 'checkpoints'}", err=True)
     elif not quiet:
         console.print(f"results: {outcome.path}")
 

@@ -19,6 +19,7 @@ from .loader import Document
 
 MAX_RUNS = 1_000_000  # runs of one scenario
 MAX_CELLS = 10_000  # sweep cells
+MAX_SWEEP_VALUES = 1_000  # values over all sweep axes (each is validated as its own scenario)
 MAX_JOBS = 100_000  # cells × batches
 MAX_BATCH_BYTES = 4 * 2**30  # port values held by one batch of runs (float64), 4 GiB
 
@@ -70,9 +71,12 @@ def size_problems(spec, graph, doc: Document) -> list[Problem]:
 
 
 def cells_problem(spec, doc: Document) -> Problem | None:
-    """A sweep of more than MAX_CELLS cells (refused before any cell is validated)."""
+    """A sweep of more than MAX_CELLS cells or MAX_SWEEP_VALUES values (refused before any is validated)."""
     sizes = [len(v) for v in spec.sweep.values()]
     cells = math.prod(sizes) if sizes else 1
+    if cells <= MAX_CELLS and sum(sizes) > MAX_SWEEP_VALUES:
+        return doc.problem(("sweep",), f"{sum(sizes):,} sweep values; the limit is {MAX_SWEEP_VALUES:,} (each is "
+                           "validated as its own scenario)", key=True)
     if cells <= MAX_CELLS:
         return None
     return doc.problem(("sweep",), f"{' × '.join(f'{n:,}' for n in sizes)} = {cells:,} sweep cells; the limit is "

@@ -443,7 +443,7 @@ class Arena(World):
         "turn": Out((), np.float64, "turn rate this tick (rad/s)"),
         "distance": Out((), np.float64, "distance travelled this tick (m)"),
         "collision": Out((), np.bool_, "the robot touched a shape this tick"),
-        "contact": Out((2,), np.float64, "the contact point (NaN without a collision)"),
+        "contact": Out((2,), np.float64, "the contact point (NaN without a collision)", finite=False),
         "contact_bearing": Out((), np.float64, "bearing of the contact to the heading when it happened (rad)"),
         "goal": Out((), np.bool_, "the robot reached a goal region"),
         "reward": Out((), np.float64, "sum of the reward terms"),

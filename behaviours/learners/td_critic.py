@@ -72,7 +72,7 @@ class TDCritic(Module):
         "value": Out((), doc="V(t|t), the prediction for the current features"),
         "td_error": Out((), doc="e_TD(t), the TD error formed this tick"),
         "weights": Out(("n",), doc="the weight vector v"),
-        "update_size": Out((), doc="largest |Δv| of the last applied update"),
+        "update_size": Out((), doc="largest |Δv| of the last applied update (inf before the first)", finite=False),
     }
     state: ClassVar = ("w", "trace", "pending", "prev_value", "has_prev", "trials_in_set")
     example: ClassVar = {"params": {"lam": 0.5, "lr": 0.1, "gamma": 0.9},

@@ -73,6 +73,12 @@ def test_a_sweep_of_a_million_cells_is_refused_at_once():
     assert time.perf_counter() - t0 < 5.0  # it took 38 s to validate every value
 
 
+def test_a_sweep_of_too_many_values_is_refused():
+    a = ", ".join(str(i / 2000) for i in range(1001))
+    assert problems(BASE + f"sweep: {{agent.modules.critic.lam: [{a}]}}\n") == [
+        "s.yaml:9:1: sweep: 1,001 sweep values; the limit is 1,000 (each is validated as its own scenario)"]
+
+
 def test_a_sweep_within_the_limit_is_kept():
     s = load_scenario_text(BASE + "sweep: {agent.modules.critic.lam: [0.1, 0.5], seed: [1, 2, 3]}\n")
     assert len(s.cells) == 6
