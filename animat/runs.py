@@ -1,10 +1,13 @@
 """Running a scenario into its run directory: jobs, checkpoints, resume, summary.
 
 The directory's layout and file formats belong to :mod:`animat.rundir`. A job is
-one sweep cell's batch of runs. Interrupting (SIGINT) finishes the current tick,
-checkpoints the jobs in flight, writes what was measured with
-``status: interrupted`` and exits 130; ``--resume DIR`` continues from the
-checkpoints and reaches the numbers an uninterrupted run reaches.
+one sweep cell's batch of runs. Interrupting (SIGINT or SIGTERM, see
+animat/signals.py) finishes the current tick, checkpoints the jobs in flight, writes
+what was measured with ``status: interrupted`` and exits 130; ``--resume DIR``
+continues from the checkpoints and reaches the numbers an uninterrupted run reaches.
+A job that raises is listed under ``failures`` in summary.json (its cell
+``status: failed``, the run ``status: failed``, exit 1) while the others complete;
+``--resume`` runs it again.
 """
 
 from __future__ import annotations
@@ -15,8 +18,6 @@ import hashlib
 import io
 import json
 import math
-import os
-import signal
 import time
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
@@ -45,9 +46,10 @@ from .rundir import (  # noqa: F401 - Job, plan_jobs, load_npz, atomic_write: th
 
 
 def run_job(doc: Document, job: Job, out: Path, progress=None, holder: dict | None = None) -> str:
-    """Run (or resume) one job in this process; returns ``complete``, ``interrupted`` or ``failed``
-    (a port became NaN or inf: the checkpoint holds the state then and why, under ``meta/failure``)."""
-    from .scheduler import Simulation
+    """Run (or resume) one job in this process; returns ``complete`` or ``interrupted``. A port that
+    became NaN or inf raises :class:`~animat.scheduler.NonFiniteError` after the checkpoint of that
+    tick is written (``meta/status`` ``failed``, ``meta/failure`` the message)."""
+    from .scheduler import NonFiniteError, Simulation
 
     rd = RunDir(out)
     scenario = validate(doc).cell(job.params)
@@ -66,24 +68,30 @@ def run_job(doc: Document, job: Job, out: Path, progress=None, holder: dict | No
     status = "complete" if finished else "failed" if sim.failure else "interrupted"
     state = sim.state_dict()
     state.set_meta(status, job.runs, job.cell, failure=sim.failure)
-    state.save(ckpt)
-    if finished:
-        Part.save(rd.part(job), sim.recorder.table(), sim.recorder.probe_arrays())
+    try:
+        state.save(ckpt)
+        if finished:
+            Part.save(rd.part(job), sim.recorder.table(), sim.recorder.probe_arrays())
+    except OSError as exc:
+        if exc.errno not in WRITE_ERRORS:
+            raise
+        raise RunDirError(_unwritable(exc, out)) from None
+    if sim.failure:  # the backend records the job as failed (summary.json: failures)
+        raise NonFiniteError(sim.failure)
     return status
 
 
-def _job_rows(out: Path, job: Job) -> tuple[dict | None, dict, bool, str | None]:
-    """(table, probes, complete, failure) of a job from its part, else from its unfinished checkpoint."""
+def _job_rows(out: Path, job: Job) -> tuple[dict | None, dict, bool]:
+    """(table, probes, complete) of a job from its part, else from its interrupted checkpoint."""
     rd = RunDir(out)
     part, ckpt = rd.part(job), rd.checkpoint(job)
     if part.exists():
         cols, probes = Part.load(part)
-        return cols, probes, True, None
+        return cols, probes, True
     if ckpt.exists():
-        state = Checkpoint.load(ckpt)
-        cols, probes = state.records()
-        return cols, probes, False, state.failure if state.status == "failed" else None
-    return None, {}, False, None
+        cols, probes = Checkpoint.load(ckpt).records()
+        return cols, probes, False
+    return None, {}, False
 
 
 # ----------------------------------------------------------------------------- the run directory
@@ -99,10 +107,17 @@ def new_run_dir(scenario: Scenario, root: str | Path = "runs") -> Path:
     try:
         path.mkdir(parents=True, exist_ok=False)
     except OSError as exc:
-        blocker = next((p for p in [*reversed(path.parents), path] if p.exists() and not p.is_dir()), None)
+        blocker = next((p for p in [*reversed(path.parents), path] if _is_file(p)), None)
         raise RunDirError(f"{blocker or exc.filename or path}: cannot make the run directory ({_why(exc)}); "
                           "choose another --out") from None
     return path
+
+
+def _is_file(path: Path) -> bool:
+    try:
+        return path.exists() and not path.is_dir()
+    except OSError:  # a name too long to ask about
+        return False
 
 
 WRITE_ERRORS = {errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EPERM, errno.ENAMETOOLONG,
@@ -125,18 +140,17 @@ class Outcome:
 
     @property
     def exit_code(self) -> int:
-        """0 complete and every expect passed; 1 an expect failed, or the run failed (a port became
-        NaN or inf: ``summary.json`` has ``status: failed`` and ``failure``); 130 interrupted."""
         if self.status == "interrupted":
             return 130
         return 1 if self.failed or self.status == "failed" else 0
 
 
 def run_scenario(scenario: Scenario, source: dict, out: Path, workers: int | None = None,
-                 batch: int | None = None, progress: bool = True, figures: bool = True) -> Outcome:
+                 batch: int | None = None, progress: bool = True, figures: bool = True, backend=None) -> Outcome:
     """Run every job of ``scenario`` into ``out`` (new or being resumed) and write the results.
 
     ``source`` is ``{"file", "text", "sets", "quick"}``: what ``--resume`` needs to rebuild it.
+    ``backend``: where the jobs run (:mod:`animat.backends`; default the local pool of ``workers``).
     """
     from .parallel import run_jobs
 
@@ -153,34 +167,43 @@ def run_scenario(scenario: Scenario, source: dict, out: Path, workers: int | Non
             jobs = plan_jobs(scenario, batch)
             todo = [j for j in jobs if not rd.part(j).exists()]
             t0 = time.perf_counter()
-            status = run_jobs(scenario, todo, out, workers=workers, show=progress)
+            status, failures = run_jobs(scenario, todo, out, workers=workers, show=progress, backend=backend)
+            unwritable = [f["error"] for f in failures.values() if f.get("error", "").startswith("RunDirError: ")]
+            if unwritable:  # a job could not write its checkpoint or part: the run directory's problem
+                raise RunDirError(unwritable[0][len("RunDirError: "):])
             elapsed = time.perf_counter() - t0
-            return finish(scenario, jobs, out, status, figures=figures, elapsed=elapsed)
+            return finish(scenario, jobs, out, status, figures=figures, elapsed=elapsed, failures=failures)
     except OSError as exc:
         if exc.errno not in WRITE_ERRORS:
             raise
-        raise RunDirError(f"{exc.filename or out}: cannot write ({_why(exc)}); nothing was left half-written: "
-                          f"make room (or fix the permissions) and continue with  animat run --resume {out}") from None
+        raise RunDirError(_unwritable(exc, out)) from None
+
+
+def _unwritable(exc: OSError, out: Path) -> str:
+    return (f"{exc.filename or out}: cannot write ({_why(exc)}); nothing was left half-written: make room (or fix "
+            f"the permissions) and continue with  animat run --resume {out}")
 
 
 def finish(scenario: Scenario, jobs: list[Job], out: Path, status: str, figures: bool = True,
-           elapsed: float = 0.0) -> Outcome:
+           elapsed: float = 0.0, failures: dict[int, dict] | None = None) -> Outcome:
+    """Merge the jobs' rows into metrics.csv, probes.npz and summary.json (and the figures).
+
+    ``failures``: the jobs that raised (job index → error); their cells are ``status: failed``."""
     cells = scenario.cells or [{}]
     tables: dict[int, list] = {c: [] for c in range(len(cells))}
     probes: dict[str, list] = {}
-    complete, failures = True, []
+    complete = True
+    failures = failures or {}
+    cell_done = dict.fromkeys(range(len(cells)), True)
     for job in jobs:
-        cols, pr, done, failure = _job_rows(out, job)
-        complete &= done
-        if failure:
-            failures.append(failure)
+        cols, pr, done = _job_rows(out, job)
+        complete &= done or job.index in failures
+        cell_done[job.cell] &= done
         if cols is not None:
             tables[job.cell].append(cols)
             for k, v in pr.items():
                 probes.setdefault(f"cell{job.cell}/{k}" if scenario.cells else k, []).append(v)
-    if failures:
-        status = "failed"
-    elif not complete and status == "complete":
+    if not complete and status == "complete":
         status = "interrupted"
     merged = {c: merge_tables(t) for c, t in tables.items() if t}
     rd = RunDir(out)
@@ -188,18 +211,31 @@ def finish(scenario: Scenario, jobs: list[Job], out: Path, status: str, figures:
     probes = {k: np.concatenate(v) for k, v in probes.items()}
     if probes:
         atomic_savez(rd.probes_npz, probes)
+    if failures and status == "complete":
+        status = "failed"
     summary = summarise(scenario, merged, status)
-    if failures:
-        summary["failure"] = failures
+    _record_failures(summary, jobs, failures, cell_done)
     summary["elapsed_s"] = round(elapsed, 3)
     atomic_write(rd.summary_json, json.dumps(_clean(summary), indent=2))  # before any figure
-    if figures and merged:
+    if figures and merged and status != "interrupted":  # a resumed run draws them when complete
         from .plots import draw_figures
 
         summary["figures"] = draw_figures(scenario, merged, summary, rd.figures, probes)
         atomic_write(rd.summary_json, json.dumps(_clean(summary), indent=2))
     failed = [e for e in summary["expect"] if not e["pass"]]
     return Outcome(out, summary, status, elapsed, failed)
+
+
+def _record_failures(summary: dict, jobs: list[Job], failures: dict[int, dict], cell_done: dict[int, bool]) -> None:
+    """``failures`` in summary.json: one entry per failed job (its cell, runs, error, module,
+    traceback); a sweep's cells each get ``status`` (``failed`` when one of its jobs raised)."""
+    summary["failures"] = [{"job": j.index, "cell": j.cell, "runs": j.runs, **failures[j.index]}
+                           for j in jobs if j.index in failures]
+    failed_cells = {f["cell"]: f for f in summary["failures"]}
+    for c, cell in enumerate(summary["cells"]):
+        cell["status"] = "failed" if c in failed_cells else ("complete" if cell_done[c] else "interrupted")
+        if c in failed_cells:
+            cell["error"] = failed_cells[c]["error"]
 
 
 def summarise(scenario: Scenario, merged: dict[int, dict], status: str) -> dict:
@@ -284,29 +320,3 @@ def _write_csv(path: Path, scenario: Scenario, merged: dict[int, dict]) -> None:
 
 def resume_source(path: Path) -> dict:
     return RunDir(path).source()
-
-
-class Interrupts:
-    """SIGINT handling: the first Ctrl-C asks jobs to stop at the end of the tick."""
-
-    def __init__(self):
-        self.holder: dict[str, Any] = {"interrupt": False, "sim": None, "pids": []}
-        self._old = None
-
-    def __enter__(self):
-        def handler(signum, frame):
-            self.holder["interrupt"] = True
-            if self.holder.get("sim") is not None:
-                self.holder["sim"].interrupt = True
-            for pid in self.holder.get("pids", []):
-                try:
-                    os.kill(pid, signal.SIGINT)
-                except OSError:
-                    pass
-
-        self._old = signal.signal(signal.SIGINT, handler)
-        return self.holder
-
-    def __exit__(self, *exc):
-        signal.signal(signal.SIGINT, self._old)
-        return False

@@ -43,6 +43,10 @@ from .seeds import RunStreams
 GUARD_EVERY = 64  # ticks between two looks for NaN/inf in the output ports
 
 
+class NonFiniteError(RuntimeError):
+    """A port became NaN or inf: the message names the module, port, run and tick."""
+
+
 @dataclass
 class Phase:
     name: str

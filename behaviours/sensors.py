@@ -9,7 +9,8 @@ readings along a few directions ahead of it (the geometry here is ours,
 FACTS.md ch. 6 [ours]).
 
 - ``range_finder``: N rays cast from the robot's centre at fixed angles to its
-  heading by ``segment_query_first`` with a shape filter that skips the robot;
+  heading, all rows' rays in one call (the view's ``raycast_rows``: pymunk's
+  ``segment_query_first`` answer, skipping the robot, see animat/worlds/rays.py);
   reads the distance to the first shape, capped at ``range``; Gaussian noise;
   a ray may drop out (read ``range``, as a missed echo).
 - ``bumper``: the collision of the last transition, where on the body it was.
@@ -76,7 +77,7 @@ class RangeFinderParams(Params):
 
 @module("range_finder")
 class RangeFinder(Module):
-    """Depth readings along N rays from the robot's centre (``segment_query_first``, skipping the robot).
+    """Depth readings along N rays from the robot's centre (as ``segment_query_first``, skipping the robot).
 
     reading_j = min(range, distance to the first shape along heading + angle_j) + noise, clipped to
     [0, range]; with probability ``dropout`` a ray reads ``range``. ``depth`` is reading / range.
@@ -112,12 +113,15 @@ class RangeFinder(Module):
         np.multiply(trig, R, out=self._ends[:, :, 1])
         self._ends += pose[:, None, :2]
         read, ends = self._read, self._ends
-        raycast = view.raycast
         rows = np.flatnonzero(active)
-        for b in rows:
-            x0, y0 = float(pose[b, 0]), float(pose[b, 1])
-            for j in range(len(self._angles)):
-                read[b, j] = R * raycast(b, x0, y0, float(ends[b, j, 0]), float(ends[b, j, 1]))
+        cast_rows = getattr(view, "raycast_rows", None)  # every ray of every row at once, where the view can
+        if cast_rows is not None:
+            read[rows] = R * cast_rows(rows, pose[rows, :2], ends[rows])
+        else:
+            for b in rows:
+                x0, y0 = float(pose[b, 0]), float(pose[b, 1])
+                for j in range(len(self._angles)):
+                    read[b, j] = R * view.raycast(b, x0, y0, float(ends[b, j, 0]), float(ends[b, j, 1]))
         if p.noise > 0.0:
             read += p.noise * self.rng.normal(read.shape[1], mask=active)
             np.clip(read, 0.0, R, out=read)

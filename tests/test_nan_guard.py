@@ -64,7 +64,7 @@ def test_a_run_that_blows_up_fails_with_a_checkpoint(tmp_path):
     assert outcome.status == "failed" and outcome.exit_code == 1
     summary = json.loads((out / "summary.json").read_text())
     assert summary["status"] == "failed"
-    assert summary["failure"] == [MESSAGE]
+    assert [(f["job"], f["error"]) for f in summary["failures"]] == [(0, f"NonFiniteError: {MESSAGE}")]
     ck = Checkpoint.load(out / "checkpoints" / "job-0000.npz")
     assert (ck.status, ck.failure) == ("failed", MESSAGE)
     assert int(ck.item("sched", "counters")[2]) == GUARD_EVERY  # the state at the tick it was found
@@ -79,5 +79,7 @@ def test_the_cli_exits_1_and_says_why(tmp_path):
                           capture_output=True, text=True, timeout=300)
     assert proc.returncode == 1, proc.stderr
     (run_dir,) = (tmp_path / "runs" / "blowup").iterdir()
-    assert f"failed: {MESSAGE}\nthe state at that tick is in {run_dir / 'checkpoints'}\n" in proc.stderr
-    assert "Traceback" not in proc.stderr
+    ckpt = run_dir / "checkpoints" / "job-0000.npz"
+    assert f"failed: {MESSAGE}; the state at that tick is in {ckpt}\n" in proc.stderr
+    assert "Traceback" not in proc.stderr and "Traceback" not in proc.stdout
+    assert f"status: failed (see {run_dir / 'summary.json'})" in proc.stdout
