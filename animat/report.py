@@ -106,11 +106,11 @@ def _read_yaml(path: Path) -> tuple[str, dict]:
     """
     try:
         text = path.read_text(encoding="utf-8")
-    except OSError:
+    except (OSError, UnicodeDecodeError):
         return "", {}
     try:
         data = yaml.safe_load(text)
-    except yaml.YAMLError:
+    except (yaml.YAMLError, RecursionError):
         return text, {}
     if not isinstance(data, dict):
         return text, {}

@@ -194,6 +194,10 @@ def _run(case, tmp_path_factory) -> None:
         COUNTS["other"] += 1
         raise
     COUNTS["cases"] += 1
+    log = os.environ.get("ANIMAT_FUZZ_LOG")  # a long run's tally so far, for whoever watches it
+    if log and COUNTS["cases"] % 250 == 0:
+        Path(log).write_text(f"{COUNTS['cases']} cases, exit 0: {COUNTS[0]}, exit 2: {COUNTS[2]}, "
+                             f"anything else: {COUNTS['other']}\n")
 
 
 @settings(max_examples=300, deadline=None, derandomize=True, database=None,
