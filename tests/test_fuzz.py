@@ -14,6 +14,7 @@ derandomized: a failure reproduces.
 from __future__ import annotations
 
 import collections
+import copy
 import os
 import re
 import resource
@@ -33,9 +34,10 @@ ROOT = Path(__file__).resolve().parents[1]
 SHIPPED = sorted((ROOT / "scenarios").glob("*.yaml"))
 TEXTS = {p: p.read_text(encoding="utf-8") for p in SHIPPED}
 DATA = {p: yaml.safe_load(t) for p, t in TEXTS.items()}
-TIME_BOUND = 30.0  # seconds for one validation (the slowest shipped file takes < 2 s on a busy machine)
+TIME_BOUND = 60.0  # seconds for one validation: the worst legal case (1,000 sweep values, each validated) takes
+# about 5 s on a busy machine; the pathologies this bounds took minutes or never ended
 MEMORY_BOUND = 3 * 2**30  # the test process's peak resident memory
-LOCATED = re.compile(r"^.+:\d+:\d+: \S.*: .+", re.S)
+LOCATED = re.compile(r"^.+:\d+:\d+: .*: .+", re.S)  # file:line:col: path: message (a path may be any key)
 COUNTS: collections.Counter = collections.Counter()
 
 TAGS = ["!!python/object:os.system", "!!python/object/apply:os.system", "!!python/name:os.system",
@@ -75,12 +77,11 @@ def _set(data, path, value):
     return data
 
 
-def _deepcopy(x):
-    return yaml.safe_load(yaml.safe_dump(x))
+DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
 
 
 def _dump(data) -> str:
-    return yaml.dump(data, Dumper=yaml.SafeDumper, sort_keys=False, allow_unicode=True, width=1000)
+    return yaml.dump(data, Dumper=DUMPER, sort_keys=False, allow_unicode=True, width=1000)
 
 
 @st.composite
@@ -91,7 +92,7 @@ def mutants(draw) -> tuple[Path, bytes]:
                                  "byte", "utf8", "cut", "double"]))
     text = TEXTS[path]
     if kind in ("replace", "delete", "add", "rename", "nest", "long", "double"):
-        data = _deepcopy(DATA[path])
+        data = copy.deepcopy(DATA[path])
         paths = list(_paths(data))
         at = draw(st.sampled_from(paths))
         if kind == "replace":

@@ -399,10 +399,10 @@ def _cells(scenario: Scenario, doc: Document) -> list[dict[str, Any]]:
 def pydantic_problems(exc: ValidationError, doc: Document, prefix: tuple, model: type) -> list[Problem]:
     out = []
     for err in exc.errors(include_url=False):
-        loc = tuple(p for p in err["loc"] if not _is_tag(p))
+        loc = _data_loc(err["loc"], _at(doc.data, prefix))
         path = prefix + loc
         kind = err["type"]
-        if kind == "extra_forbidden":
+        if kind == "extra_forbidden" and loc:
             key = loc[-1]
             allowed = _fields_at(model, loc[:-1])
             hint = suggest(str(key), allowed) if allowed else ""
@@ -421,6 +421,33 @@ def pydantic_problems(exc: ValidationError, doc: Document, prefix: tuple, model:
                 msg += f" (got {given!r})"
             out.append(doc.problem(path, msg))
     return out
+
+
+def _data_loc(loc: tuple, data: Any) -> tuple:
+    """A pydantic error's location as a path into the data: its union and validator tags
+    (``function-after[...]``) dropped, but a key of the data kept even when it looks like one."""
+    out: list = []
+    node = data
+    for part in loc:
+        if isinstance(node, dict) and part in node:
+            node = node[part]
+        elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
+            node = node[part]
+        elif _is_tag(part):
+            continue
+        else:
+            node = None
+        out.append(part)
+    return tuple(out)
+
+
+def _at(data: Any, path: tuple) -> Any:
+    for part in path:
+        try:
+            data = data[part]
+        except (KeyError, IndexError, TypeError):
+            return None
+    return data
 
 
 def _is_tag(part: Any) -> bool:
