@@ -313,7 +313,7 @@ class _Builder:
             return None
         try:
             return self.loader.yaml_constructors[node.tag](self.loader, node)
-        except (yaml.YAMLError, ValueError, KeyError, TypeError, OverflowError):
+        except (yaml.YAMLError, ValueError, KeyError, TypeError, OverflowError, AttributeError):
             self.problem(node, path, f"{node.value!r} cannot be read as {_short(node.tag)}")
             return None
 

@@ -46,6 +46,8 @@ def problems(text: str, sets=()) -> list[str]:
     (BASE.replace("runs: 3", "runs: 3\nseed: !!float abc"), "s.yaml:3:7: seed: 'abc' cannot be read as !!float"),
     (BASE.replace("runs: 3", "runs: 3\nseed: !!bool maybe"), "s.yaml:3:7: seed: 'maybe' cannot be read as !!bool"),
     (BASE.replace("runs: 3", "runs: !!int abc"), "s.yaml:2:7: runs: 'abc' cannot be read as !!int"),
+    (BASE.replace("name: small", "name: !!timestamp small"),  # found by the fuzzer: AttributeError
+     "s.yaml:1:7: name: 'small' cannot be read as !!timestamp"),
     (BASE.replace("runs: 3", "runs: !!python/name:os.system 3"),
      "s.yaml:2:7: runs: the tag !!python/name:os.system is not allowed: a scenario holds plain data (strings, "
      "numbers, booleans, null)"),
