@@ -34,8 +34,10 @@ bench-sb3: $(STAMP)
 	$(BIN)/python -m pip install --quiet -e '.[bench]'
 	$(BIN)/python benchmarks/cartpole_vs_sb3.py $(BENCH_ARGS)
 
+# ruff, then the import contracts of pyproject.toml ([tool.importlinter]; docs/architecture.md)
 lint: $(STAMP)
 	$(BIN)/ruff check .
+	$(BIN)/python tools/lint_imports.py
 
 clean:
 	rm -rf $(VENV) runs .pytest_cache

@@ -1,4 +1,5 @@
-"""``check_module``: the conformance checker every registered module must pass.
+"""``check_module`` and ``check_world``: the conformance checkers every registered module and
+world must pass (``check_world`` is at the end of this file).
 
 Like Gymnasium's ``env_checker``, it ships with the library so plug-in authors
 run it too. It builds the module from its ``example`` (params and input shapes),
@@ -86,8 +87,8 @@ def _build(cls: type[Module], runs: np.ndarray, seed: int = 3) -> Module:
 
 def example_world(spec: dict, runs: np.ndarray, seed: int):
     """Build and reset the world of an ``example["world"]`` (``{"type": ..., params}``), for a sensor
-    module that reads the world's view (DESIGN §5)."""
-    from .module import resolve
+    module that reads the world's view (docs/architecture.md, worlds)."""
+    from .registry import resolve
 
     wcls = resolve("world", spec["type"], [])
     w = wcls("world", wcls.Params.model_validate({k: v for k, v in spec.items() if k != "type"}))
@@ -107,7 +108,8 @@ def _make(cls: type[Module], raw: dict, inputs: dict, runs: np.ndarray, seed: in
             if isinstance(s, str):
                 dims[s] = d
     dims.update(mod.dims(in_shapes))
-    view = example_world(world, runs, seed).view() if world else None
+    w = example_world(world, runs, seed) if world else None
+    view = w.view() if w is not None and "view" in w.capabilities else None
     mod.setup(BuildContext(len(runs), seed, runs, in_shapes, dims, RunStreams(seed, runs, f"module:{name}"), view))
     return mod
 
@@ -220,3 +222,75 @@ def check_module(cls: type[Module], steps: int = 12) -> None:
     second = _play(mod5, seq[4:8], _ctx(B))
     for x, y in zip(first, second):
         _same(x, y, "state_dict/load_state_dict did not restore the module exactly", name)
+
+
+# ----------------------------------------------------------------------------- worlds
+
+
+def _world(cls, runs: np.ndarray, seed: int = 3):
+    params = cls.Params.model_validate(cls.example)
+    w = cls("world", params)
+    dims = w.dims({})
+    w.setup(BuildContext(len(runs), seed, runs, {}, dims, RunStreams(seed, runs, "world")))
+    for port, spec in cls.inputs.items():  # zero commands, as an unconnected optional command reads
+        shape = tuple(dims[s] if isinstance(s, str) else s for s in spec.shape)
+        w.cmd[port] = np.zeros((len(runs), *shape), dtype=spec.dtype)
+    return w
+
+
+def _world_play(w, steps: int, active: np.ndarray | None = None) -> list[dict]:
+    """Step ``w`` ``steps`` times (resetting rows whose trial ended, as the scheduler does)."""
+    B = w.batch
+    outs = []
+    for _ in range(steps):
+        mask = np.ones(B, bool) if active is None else active
+        w.step(mask)
+        outs.append({k: v.copy() for k, v in w.out.items()})
+        ended = (w.out["done"] | w.out.get("truncated", np.zeros(B, bool))) & mask
+        if ended.any():
+            w.reset(ended)
+    return outs
+
+
+def check_world(cls, steps: int = 8) -> None:
+    """Raise :class:`ConformanceError` naming the first broken promise of world class ``cls``:
+    the declarations of the world contract (``World.contract_problems``), outputs preallocated
+    with their declared shapes, the same seed giving the same numbers, a row batched equal to
+    the row alone, and rows outside the mask unchanged by ``step``."""
+    name = getattr(cls, "type_name", "") or cls.__name__
+    problems = cls.contract_problems()
+    if problems:
+        raise ConformanceError(f"{name}: {problems[0]}")
+    B = 3
+    runs = np.arange(B)
+    w = _world(cls, runs)
+    w.reset(np.ones(B, bool))
+    for port, spec in cls.outputs.items():
+        arr = w.out.get(port)
+        shape = tuple(w.dims({}).get(s, s) if isinstance(s, str) else s for s in spec.shape)
+        if arr is None or arr.shape != (B, *shape) or arr.dtype != np.dtype(spec.dtype):
+            got = "missing" if arr is None else f"{arr.shape} of {arr.dtype}"
+            raise ConformanceError(f"{name}: output '{port}' is {got}, declared {(B, *shape)} of "
+                                   f"{np.dtype(spec.dtype)}")
+    if "view" in cls.capabilities and w.view() is None:
+        raise ConformanceError(f"{name}: declares 'view' but view() returned None")
+    a = _world_play(w, steps)
+
+    w2 = _world(cls, runs)
+    w2.reset(np.ones(B, bool))
+    for x, y in zip(a, _world_play(w2, steps)):
+        _same(x, y, "the same seed gave different outputs", name)
+
+    solo = _world(cls, runs[1:2])
+    solo.reset(np.ones(1, bool))
+    for x, y in zip(a, _world_play(solo, steps)):
+        _same({k: v[1:2] for k, v in x.items()}, y, "a row batched with others differs from the row alone", name)
+
+    w3 = _world(cls, runs)
+    w3.reset(np.ones(B, bool))
+    before = {k: v.copy() for k, v in w3.out.items()}
+    active = np.array([True, False, True])
+    _world_play(w3, steps, active)
+    for k, v in before.items():
+        if not np.array_equal(v[1], w3.out[k][1], equal_nan=True):
+            raise ConformanceError(f"{name}: output '{k}' of a row outside the mask changed during step")

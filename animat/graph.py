@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .dsl.errors import Problem, suggest
+from .errors import Problem, suggest
 
 REF = re.compile(r"^\s*(?:prev\(\s*(?P<pm>[A-Za-z_]\w*)\.(?P<pp>\w+)\s*\)|(?P<m>[A-Za-z_]\w*)\.(?P<p>\w+))\s*$")
 

@@ -1,4 +1,4 @@
-"""The module contract and the registry.
+"""The module contract (the registry of type names is :mod:`animat.registry`).
 
 A module is a small class with typed class attributes (compare Gymnasium's
 ``Env``): ``Params`` (a pydantic model: the YAML keys it accepts), ``inputs`` and
@@ -21,7 +21,6 @@ outside ``active`` must not change: multiply updates by the mask.
 
 from __future__ import annotations
 
-import importlib
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, ClassVar
@@ -155,88 +154,33 @@ class Module(Component):
         """A trial ended in the rows of ``mask`` (before metrics are taken)."""
 
 
-# ----------------------------------------------------------------------------- registry
+# ----------------------------------------------------------------------------- naming
 
-MODULES: dict[str, type[Module]] = {}
-WORLDS: dict[str, type] = {}
-_loaded = False
+# Classes named in this process by the decorators below; :mod:`animat.registry` looks names up
+# here and in the entry points of ``pyproject.toml`` (where the built-ins are registered).
+DECLARED: dict[str, dict[str, type]] = {"module": {}, "world": {}}
+
+
+def _declare(kind: str, name: str) -> Callable[[type], type]:
+    def deco(cls: type) -> type:
+        old = DECLARED[kind].get(name)
+        if old is not None and old is not cls and (old.__module__, old.__qualname__) != (cls.__module__,
+                                                                                        cls.__qualname__):
+            raise ValueError(f"{kind} type '{name}' is registered twice: {old.__module__}:{old.__qualname__} "
+                             f"and {cls.__module__}:{cls.__qualname__}")
+        cls.type_name = name
+        DECLARED[kind][name] = cls
+        return cls
+
+    return deco
 
 
 def module(name: str) -> Callable[[type], type]:
-    """Register a :class:`Module` subclass under the type name used in YAML."""
-
-    def deco(cls: type) -> type:
-        if name in MODULES and MODULES[name] is not cls:
-            raise ValueError(f"module type '{name}' is registered twice")
-        cls.type_name = name
-        MODULES[name] = cls
-        return cls
-
-    return deco
+    """Name a :class:`Module` subclass for YAML. A built-in also needs its entry point in
+    ``pyproject.toml`` (``animat.modules``); a class in a test or notebook needs only this."""
+    return _declare("module", name)
 
 
 def world(name: str) -> Callable[[type], type]:
-    """Register a world class under the type name used in YAML."""
-
-    def deco(cls: type) -> type:
-        cls.type_name = name
-        WORLDS[name] = cls
-        return cls
-
-    return deco
-
-
-def load_builtins() -> None:
-    """Register the built-in worlds and modules, then entry-point plug-ins (once)."""
-    global _loaded
-    if _loaded:
-        return
-    _loaded = True
-    importlib.import_module("animat.worlds")
-    importlib.import_module("animat.behaviours")
-    from importlib.metadata import entry_points
-
-    for group in ("animat.modules", "animat.worlds"):
-        for ep in entry_points(group=group):
-            try:
-                obj = ep.load()
-            except Exception as exc:  # a broken plug-in must not take the built-ins down with it
-                import warnings
-
-                warnings.warn(f"animat: skipping entry point {ep.name!r} ({ep.value}): {exc}", stacklevel=2)
-                continue
-            if isinstance(obj, type) and not getattr(obj, "type_name", ""):
-                (module if group == "animat.modules" else world)(ep.name)(obj)
-
-
-def resolve(kind: str, name: str, plugins: list[str]) -> type:
-    """Find a module or world class by type name, or by ``package.module:Class`` when
-    ``package`` is listed under ``plugins:``. Raises ``KeyError`` with a readable message."""
-    from .dsl.errors import suggest
-
-    load_builtins()
-    table = MODULES if kind == "module" else WORLDS
-    if ":" in name:
-        modname, _, clsname = name.partition(":")
-        package = modname.split(".")[0]
-        if package not in plugins:
-            raise KeyError(f"'{name}' is from package '{package}', which is not listed under plugins:")
-        try:
-            obj = getattr(importlib.import_module(modname), clsname)
-        except (ImportError, AttributeError) as exc:
-            raise KeyError(f"cannot import '{name}': {exc}") from None
-        base = Module if kind == "module" else _world_base()
-        if not (isinstance(obj, type) and issubclass(obj, base)):
-            raise KeyError(f"'{name}' is not a {base.__name__} subclass")
-        return obj
-    if name not in table:
-        hint = suggest(name, table)
-        known = "" if hint else f" (known: {', '.join(sorted(table))})"
-        raise KeyError(f"unknown {kind} type '{name}'{hint}{known}")
-    return table[name]
-
-
-def _world_base() -> type:
-    from .worlds.base import World
-
-    return World
+    """Name a world class for YAML (a built-in also needs its ``animat.worlds`` entry point)."""
+    return _declare("world", name)

@@ -64,7 +64,8 @@ class Simulation:
         self.world.setup(BuildContext(B, seed, self.runs, {}, self.world.dims({}),
                                       RunStreams(seed, self.runs, "world")))
         self.modules = {}
-        view = self.world.view() if hasattr(self.world, "view") else None  # what sensors may see (DESIGN §5)
+        # what sensors may see (docs/architecture.md, "The world contract")
+        view = self.world.view() if "view" in self.world.capabilities else None
         for name in graph.order:
             mod = scenario.module_classes[name](name, scenario.module_params[name])
             mod.setup(BuildContext(B, seed, self.runs, graph.in_shapes[name], graph.dims[name],

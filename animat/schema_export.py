@@ -245,14 +245,15 @@ def scenario_json_schema() -> dict[str, Any]:
     Every ``$ref`` points into the top-level ``$defs``. The result is plain JSON data.
     """
     from .dsl.schema import ScenarioSpec
-    from .module import MODULES, WORLDS, load_builtins
+    from .registry import MODULES, WORLDS
 
-    load_builtins()
+    tables = {"module": MODULES.available(), "world": WORLDS.available()}
     root = _finish(ScenarioSpec.model_json_schema(schema_generator=_Generator))
     defs: dict[str, Any] = root.pop("$defs", {})
     defs[SCHEDULE_DEF] = _schedule_value()
 
-    for kind, title, table in (("world", "World", WORLDS), ("module", "Module", MODULES)):
+    for kind, title in (("world", "World"), ("module", "Module")):
+        table = tables[kind]
         branches = []
         for name, cls in sorted(table.items()):
             key = _unique(f"{kind}.{name}", defs)
@@ -269,7 +270,7 @@ def scenario_json_schema() -> dict[str, Any]:
     overrides = [{"type": "object", "title": name,
                   "properties": {k: v for k, v in defs[f"world.{name}"]["properties"].items()
                                  if k != "type"}, "additionalProperties": False}
-                 for name in sorted(WORLDS) if f"world.{name}" in defs]
+                 for name in sorted(tables["world"]) if f"world.{name}" in defs]
     defs["WorldOverrides"] = {"description": "world param overrides for this phase",
                               "anyOf": overrides or [{"type": "object"}]}
     phase = defs.get("PhaseSpec", {}).get("properties", {})

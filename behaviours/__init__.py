@@ -1,4 +1,2 @@
-"""The standard module library; importing it registers every built-in module."""
-
-from . import actuators, arbiters, sensors  # noqa: F401, I001  (the arena, chapter 6)
-from . import coders, learners  # noqa: F401
+"""The standard module library. Each module is registered by name as an entry point (group
+``animat.modules`` in ``pyproject.toml``) and imported only when a scenario names it."""

@@ -2,7 +2,7 @@
 
 The thesis builds an animat from task-oriented behaviours, each a complete
 sensorimotor loop, combined at run time by an arbiter rather than merged into
-one controller (thesis ch. 1 and 8, "heterarchy"; FACTS.md ch. 6 and 8): local
+one controller (thesis ch. 1 and 8, "heterarchy"; docs/literature.md ch. 6 and 8): local
 navigation sits under way-finding, and a learner sits on a reflex.
 
 - ``priority``: subsumption (Brooks 1986). Behaviour 1 is the highest; the first

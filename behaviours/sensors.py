@@ -1,12 +1,12 @@
 """Sensors of a robot in the pymunk arena (thesis chapter 6; Prescott & Mayhew 1992).
 
 A sensor is an agent module that is handed, at build time, a read-only view
-of its body and of the space (DESIGN §5: :class:`animat.worlds.arena.ArenaView`,
+of its body and of the space (docs/architecture.md, worlds: :class:`animat.worlds.arena.ArenaView`,
 ``ctx.world``). At each tick it reads the world as the world left it after the
 last transition, adds its own noise (its own random stream) and publishes a
 reading. Prescott & Mayhew's vehicle had "a primitive range sensor": depth
 readings along a few directions ahead of it (the geometry here is ours,
-FACTS.md ch. 6 [ours]).
+docs/literature.md ch. 6 [ours]).
 
 - ``range_finder``: N rays cast from the robot's centre at fixed angles to its
   heading by ``segment_query_first`` with a shape filter that skips the robot;

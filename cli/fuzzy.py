@@ -16,12 +16,12 @@ app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=N
 
 def _load(path: Path):
     from animat.behaviours.fuzzy import RuleError, load_rules
-    from animat.cli.main import _fail
+    from animat.cli.common import fail
 
     try:
         return load_rules(str(path))
     except RuleError as exc:
-        _fail(exc)
+        fail(exc)
 
 
 def _g(x: float) -> str:

@@ -12,6 +12,7 @@ from pathlib import Path
 import typer
 
 from animat.cli import fuzzy
+from animat.cli.common import fail
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
                   help="Modular adaptive agents in YAML: run the experiments of Prescott (1993) and your own.")
@@ -21,12 +22,7 @@ app.add_typer(fuzzy.app, name="fuzzy")  # animat fuzzy check | plot | extract (c
 SET_HELP = "Override a value: path.to.key=value (repeatable)."
 
 
-def _fail(exc) -> None:
-    """Print located problems to stderr and exit 2 (no traceback)."""
-    typer.echo(str(exc), err=True)
-    n = len(getattr(exc, "problems", [])) or 1
-    typer.echo(f"{n} problem{'s' if n != 1 else ''} found", err=True)
-    raise typer.Exit(2)
+_fail = fail  # located problems to stderr, exit 2 (cli/common.py)
 
 
 def _load(file: Path, sets: list[str], quick: bool):
@@ -187,9 +183,9 @@ def replay(
         typer.echo(f"{run_dir}: not a run directory with probes.npz ({exc.strerror})", err=True)
         raise typer.Exit(2) from None
     scenario = _load_source(source)
-    if scenario.world_cls.type_name != "arena":
-        typer.echo(f"{run_dir}: replay draws an arena world; this run's world is "
-                   f"'{scenario.world_cls.type_name}'", err=True)
+    if "trajectories" not in scenario.world_cls.capabilities:
+        typer.echo(f"{run_dir}: replay draws a world with the capability 'trajectories' (the arena); this run's "
+                   f"world is '{scenario.world_cls.type_name}'", err=True)
         raise typer.Exit(2)
     phases = [p.name for p in scenario.spec.schedule.phases] or ["main"]
     if phase is not None and phase not in phases:
@@ -242,10 +238,9 @@ def validate(
 @app.command()
 def modules() -> None:
     """List the registered module and world types."""
-    from animat.module import MODULES, WORLDS, load_builtins
+    from animat.registry import MODULES, WORLDS
 
-    load_builtins()
-    for title, table in (("worlds", WORLDS), ("modules", MODULES)):
+    for title, table in (("worlds", WORLDS.available()), ("modules", MODULES.available())):
         typer.echo(f"{title}:")
         for name, cls in sorted(table.items()):
             doc = (cls.__doc__ or "").strip().splitlines()
@@ -256,13 +251,17 @@ def modules() -> None:
 def describe(type_name: str = typer.Argument(..., metavar="TYPE")) -> None:
     """Show a module's or world's params and ports."""
     from animat.dsl.errors import suggest
-    from animat.module import MODULES, WORLDS, load_builtins
+    from animat.registry import MODULES, WORLDS, RegistryError
 
-    load_builtins()
-    cls = MODULES.get(type_name) or WORLDS.get(type_name)
-    if cls is None:
+    table = MODULES if type_name in MODULES else WORLDS
+    if type_name not in table:
         typer.echo(f"unknown type '{type_name}'{suggest(type_name, [*MODULES, *WORLDS])}", err=True)
         raise typer.Exit(2)
+    try:
+        cls = table[type_name]
+    except RegistryError as exc:
+        typer.echo(str(exc), err=True)
+        raise typer.Exit(2) from None
     typer.echo(f"{type_name} — {(cls.__doc__ or '').strip().splitlines()[0] if cls.__doc__ else ''}")
     typer.echo("params:")
     for name, f in cls.Params.model_fields.items():

@@ -34,7 +34,7 @@ sweep:
 expect:
   - {metric: rms_error, rule: mean increasing, along: agent.modules.critic.lam,
      thesis: "TD(0) best, error rises with λ to Widrow-Hoff at λ = 1 (Sutton 1988 fig. 3)"}
-  # bands from FACTS.md: published 0.19 → 0.25, independent replications 0.12 → 0.16–0.17
+  # bands from docs/literature.md: published 0.19 → 0.25, independent replications 0.12 → 0.16–0.17
   - {metric: rms_error, rule: "mean in [0.10, 0.20]", where: {agent.modules.critic.lam: 0.0},
      thesis: "λ = 0: 0.19 published, about 0.12 in replications"}
   - {metric: rms_error, rule: "mean in [0.15, 0.26]", where: {agent.modules.critic.lam: 1.0},

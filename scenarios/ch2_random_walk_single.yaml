@@ -36,7 +36,7 @@ expect:
      best_over: [agent.modules.critic.lr], thesis: "λ = 1 (Widrow-Hoff) is worst — Sutton 1988 fig. 5"}
   - {metric: rms_error, rule: "mean in [0.07, 0.11]",
      best_over: [agent.modules.critic.lam, agent.modules.critic.lr],
-     thesis: "best error about 0.08–0.09 (replications; FACTS.md)"}
+     thesis: "best error about 0.08–0.09 (replications; docs/literature.md)"}
   - {metric: rms_error, rule: "mean in [0.15, 0.20]", where: {agent.modules.critic.lam: 1.0},
      best_over: [agent.modules.critic.lr], thesis: "about 0.17–0.18 at λ = 1 with its best α (replications)"}
 figures:

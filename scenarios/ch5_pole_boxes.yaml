@@ -39,7 +39,7 @@ metrics:
   - {name: balanced, column: trial_steps, summary: max}
 expect:   # what we measured on seed 1983 (10 runs, 200 trials at most): 8 of 10 balanced, after 64–146 trials
   - {metric: trials_to_balance, rule: "median <= 150",
-     thesis: "pole.c's sample run balances for 100,000 steps by trial 79 (FACTS.md)"}
+     thesis: "pole.c's sample run balances for 100,000 steps by trial 79 (docs/literature.md)"}
 figures:
   - {kind: learning_curve, metric: trial_steps, file: balance-time.png,
      title: "BOXES + ASE/ACE: balance time per trial (mean ± sd over runs)"}

@@ -13,7 +13,7 @@ world:
   start: {mode: rest}
 agent:
   modules:
-    state:                      # Anderson's scaling (FACTS.md): 2.4 m, 1.5 m/s, 0.2094 rad, 2.01 rad/s
+    state:                      # Anderson's scaling (docs/literature.md): 2.4 m, 1.5 m/s, 0.2094 rad, 2.01 rad/s
       type: scale
       inputs: {x: world.state}
       by: [2.4, 1.5, 0.2094, 2.01]
@@ -53,7 +53,7 @@ metrics:
 expect:   # measured on seed 1989 (10 runs): 8 of 10 balanced 100,000 steps, after 228–388 trials (median 280.5);
           # 2 runs had not within 1,000 trials (best 4,893 and 1,272 steps)
   - {metric: trials_to_balance, rule: "median <= 400",
-     thesis: "Anderson 1989: two-layer networks learn the task, more slowly than BOXES (FACTS.md; his numbers are not ours)"}
+     thesis: "Anderson 1989: two-layer networks learn the task, more slowly than BOXES (docs/literature.md; his numbers are not ours)"}
   - {metric: balanced, rule: "median >= 100000"}
 figures:
   - {kind: learning_curve, metric: trial_steps, log: true, file: balance-time.png,

@@ -9,7 +9,7 @@ about: >-
   random layout per run, then is tested with learning off on ten layouts it has
   never seen, against the escape reflex alone (straight ahead until a bump) and
   a random-steering controller (over the same reflex) — the sweep's three cells.
-  Everything about the robot, the sensor and the rates is ours (FACTS.md ch. 6
+  Everything about the robot, the sensor and the rates is ours (docs/literature.md ch. 6
   [ours]); the claim is the shape: collisions per metre fall as it learns, and
   the learned behaviour transfers to unseen layouts at no lower speed.
 seed: 1992

@@ -110,7 +110,7 @@ expect:   # measured on seed 1992: cpm 1.09 -> 0.095 (0.087); speed 0.187 -> 0.2
      thesis: "collisions fall as it learns (Prescott & Mayhew 1992): last tenth of training ≤ ¼ of the first"}
   - {metric: speed_last, rule: "ratio > 1", versus_metric: speed_first,
      where: {agent.commands.drive: learned.command},
-     thesis: "and it comes to move faster (FACTS.md ch. 6: the learning curve shows speed rising)"}
+     thesis: "and it comes to move faster (docs/literature.md ch. 6: the learning curve shows speed rising)"}
   - {metric: test_cpm, rule: "ratio < 1", where: {agent.commands.drive: learned.command},
      versus: {agent.commands.drive: reflex.command},
      thesis: "on unseen layouts, fewer collisions per metre than the escape reflex alone"}

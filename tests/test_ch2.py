@@ -30,7 +30,7 @@ def test_repeated_presentation_error_rises_with_lambda(tmp_path):
     rise = curve(s, "mean increasing")
     assert rise["pass"], rise
     errors = rise["observed"]
-    assert 0.10 <= errors[0] <= 0.20  # λ = 0 (FACTS.md bands)
+    assert 0.10 <= errors[0] <= 0.20  # λ = 0 (docs/literature.md bands)
     assert 0.15 <= errors[-1] <= 0.26  # λ = 1
     assert all(e["pass"] for e in s["expect"])
 

@@ -116,7 +116,8 @@ figures:
 """
     with pytest.raises(ScenarioError) as err:
         load_scenario_text(text, "t.yaml")
-    assert "t.yaml:8:5: figures[0]: a trajectories figure needs an arena world" in str(err.value)
+    assert ("t.yaml:8:5: figures[0]: a trajectories figure needs a world with the capability 'trajectories' "
+            "(random_walk has none)") in str(err.value)
 
 
 @pytest.mark.slow

@@ -5,7 +5,7 @@ from pathlib import Path
 
 import numpy as np
 
-from animat.dsl import load_scenario
+from animat.dsl import load_scenario, load_scenario_text
 from animat.runs import finish, new_run_dir, plan_jobs, run_job, run_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -72,3 +72,36 @@ def test_resume_reaches_the_uninterrupted_numbers(tmp_path):
     resumed = run_scenario(scenario, source, out, workers=1, progress=False, figures=False)
     assert resumed.status == "complete"
     assert csv(out) == csv(whole)
+
+
+MAZE = ROOT / "scenarios" / "ch3_maze_optimistic.yaml"
+# declared first and reading the critic through prev(), so it is built and steps first: streams
+# keyed by creation order would shift every other module's numbers
+SPARE = ("    spare: {type: gaussian_actor, inputs: {features: world.onehot, error: prev(critic.td_error)},"
+         " sigma: {init: 0.5}}\n")
+
+
+def test_adding_a_module_changes_no_other_modules_numbers():
+    """The stream-key promise (animat/seeds.py): a module's random stream is keyed by its name, so a
+    new module that draws random numbers every tick leaves every other module's numbers as they were."""
+    from animat.scheduler import Simulation
+
+    def play(extra: str):
+        text = MAZE.read_text().replace("agent:\n  modules:\n", "agent:\n  modules:\n" + extra, 1)
+        scenario = load_scenario_text(text, str(MAZE), ["runs=3", "schedule.phases.0.trials=15", "figures=[]",
+                                                        "record=[{port: actor.action, every: tick}, "
+                                                        "{port: critic.value, every: tick}]"])
+        sim = Simulation(scenario, np.arange(3))
+        assert sim.run()
+        return sim, sim.recorder.table(), sim.recorder.probe_arrays()
+
+    base_sim, base, base_probes = play("")
+    more_sim, more, more_probes = play(SPARE)
+    assert list(more_sim.modules)[0] == "spare" and "spare" not in base_sim.modules
+    spare = more_sim.modules["spare"].out["action"]
+    assert np.all(np.isfinite(spare)) and np.any(spare != 0.0)  # it did draw
+    for col in base:
+        np.testing.assert_array_equal(base[col], more[col], err_msg=col)
+    for key in base_probes:
+        np.testing.assert_array_equal(base_probes[key], more_probes[key], err_msg=key)
+    assert len(base_probes["actor.action/value"]) > 100

@@ -6,9 +6,8 @@ import numpy as np
 import pytest
 
 from animat.checks import ConformanceError, check_module
-from animat.module import MODULES, In, Module, Out, load_builtins
-
-load_builtins()
+from animat.module import In, Module, Out
+from animat.registry import MODULES
 
 
 @pytest.mark.parametrize("name", sorted(MODULES))

@@ -7,7 +7,7 @@ from importlib import metadata
 import numpy as np
 import pytest
 
-from animat import module as registry
+from animat import registry
 from animat.checks import check_module
 from animat.dsl import ScenarioError, load_scenario_text
 from animat.scheduler import Simulation
@@ -95,7 +95,11 @@ def test_entry_point_group_registers_modules(plugin_package, monkeypatch):
     real = metadata.entry_points
     monkeypatch.setattr(metadata, "entry_points",
                         lambda group=None: [ep] if group == "animat.modules" else real(group=group))
-    monkeypatch.setattr(registry, "_loaded", False)
-    monkeypatch.setattr(registry, "MODULES", dict(registry.MODULES))
-    s = load_scenario_text(scenario("", "scale_ep"))
-    assert s.module_classes["double"].__name__ == "Scale"
+    registry.MODULES.refresh()
+    try:
+        s = load_scenario_text(scenario("", "scale_ep"))
+        assert s.module_classes["double"].__name__ == "Scale"
+        assert s.module_classes["double"].type_name == "scale_ep"  # named by its entry point
+    finally:
+        monkeypatch.undo()
+        registry.MODULES.refresh()

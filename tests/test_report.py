@@ -27,8 +27,11 @@ def run_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
         [sys.executable, "-m", "animat.cli.main", "run", SCENARIO, "--quick", "--quiet",
          "--out", str(out), "--set", "runs=3", "--set", "schedule.trials=20", "--workers", "1"],
         cwd=ROOT, capture_output=True, text=True, timeout=300)
-    assert proc.returncode in (0, 1), proc.stderr  # 1: an expect failed on this tiny budget
-    return next(out.glob("*/*/summary.json")).parent
+    run_dir = next(out.glob("*/*/summary.json")).parent
+    summary = json.loads((run_dir / "summary.json").read_text())
+    failed = [v["metric"] for v in summary["expect"] if not v["pass"]]
+    assert proc.returncode == (1 if failed else 0), (proc.returncode, failed, proc.stderr)
+    return run_dir
 
 
 def test_report_page(run_dir: Path) -> None:

@@ -13,7 +13,7 @@ import yaml
 from typer.testing import CliRunner
 
 from animat.cli.main import app
-from animat.module import MODULES, WORLDS, load_builtins
+from animat.registry import MODULES, WORLDS
 from animat.schema_export import scenario_json_schema
 
 SCENARIOS = sorted((Path(__file__).resolve().parents[1] / "scenarios").glob("*.yaml"))
@@ -69,7 +69,6 @@ def test_every_ref_resolves(schema: dict) -> None:
 
 
 def test_lists_every_registered_type(schema: dict) -> None:
-    load_builtins()
     assert MODULES and WORLDS
     assert set(_branches(schema, "Module")) == set(MODULES)
     assert set(_branches(schema, "World")) == set(WORLDS)

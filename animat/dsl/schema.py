@@ -9,7 +9,7 @@ from __future__ import annotations
 import re
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
+from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
 
 
 class Strict(BaseModel):
@@ -150,7 +150,7 @@ class ExpectSpec(Strict):
 
 
 def _expect(v: Any) -> Any:
-    """Accept DESIGN's mapping form ``{metric: {mean: ">= 0.9"}}`` beside the list form."""
+    """Accept the mapping form ``{metric: {mean: ">= 0.9"}}`` beside the list form."""
     if isinstance(v, dict):
         out = []
         for metric, rules in v.items():
@@ -254,6 +254,13 @@ class FigureSpec(Strict):
 
 
 NAME = r"^[A-Za-z0-9][A-Za-z0-9_.-]*$"
+PACKAGE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+
+
+def _plugin(v: str) -> str:
+    if not PACKAGE.match(v):
+        raise ValueError("expected a top-level package name (an identifier such as my_animat_modules)")
+    return v
 
 
 class ScenarioSpec(Strict):
@@ -269,7 +276,8 @@ class ScenarioSpec(Strict):
     metrics: list[Annotated[MetricSpec, BeforeValidator(_metric)]] = Field(default_factory=list)
     expect: Annotated[list[ExpectSpec], BeforeValidator(_expect)] = Field(default_factory=list)
     sweep: dict[str, list[Any]] = Field(default_factory=dict, description="param path -> values (a grid)")
-    plugins: list[str] = Field(default_factory=list, description="packages whose modules may be named")
+    plugins: list[Annotated[str, AfterValidator(_plugin)]] = Field(
+        default_factory=list, description="top-level packages whose classes may be named as package.module:Class")
     record: list[Annotated[RecordSpec, BeforeValidator(_record)]] = Field(default_factory=list)
     figures: list[FigureSpec] = Field(default_factory=list)
     quick: dict[str, Any] = Field(default_factory=dict, description="overrides for --quick runs")

@@ -1,4 +1,6 @@
-"""``use:`` — reusable sub-graphs ("behaviours") that a scenario includes with parameters (DESIGN §6).
+"""``use:`` — reusable sub-graphs ("behaviours") that a scenario includes with parameters.
+
+The user's reference is docs/scenario-language.md, section "use:".
 
 A template is a YAML file::
 
@@ -19,7 +21,8 @@ and a scenario includes it as a module entry with ``use:``::
         nav: {use: local_navigation, with: {cruise: 0.3}, inputs: {bump: touch.bump}}
       commands: {drive: nav.command}
 
-``use:`` names a template shipped in ``animat/behaviours/templates/`` (``local_navigation``) or a
+``use:`` names a shipped template (a ``<name>.yaml`` in a folder registered under the entry point group
+``animat.templates``; animat ships ``behaviours/templates/local_navigation.yaml``) or a
 file relative to the scenario (``my/behaviour.yaml``). The entry is replaced by the template's
 modules, renamed ``<instance>_<module>`` (``nav_steer``); references inside the template are
 renamed with them, ``in.<name>`` becomes the entry's input, and ``<instance>.<export>`` anywhere
@@ -44,17 +47,21 @@ USE_KEYS = ("use", "with", "inputs")
 REF = re.compile(r"^(?P<prev>prev\()?(?P<mod>[A-Za-z_][A-Za-z0-9_]*)\.(?P<port>[A-Za-z_][A-Za-z0-9_]*)\)?$")
 
 
-def builtin_dir() -> Path:
-    """Where the shipped templates live (package data of ``animat.behaviours``)."""
-    import animat.behaviours
-
-    return Path(animat.behaviours.__file__).resolve().parent / "templates"
-
-
-def _locate(name: str, scenario_file: str) -> Path:
+def _locate(name: str, scenario_file: str) -> Path | str:
+    """The template file, or a message saying why there is none."""
     if name.endswith((".yaml", ".yml")):
-        return (Path(scenario_file).resolve().parent / name) if scenario_file[:1] != "<" else Path(name)
-    return builtin_dir() / f"{name}.yaml"
+        path = (Path(scenario_file).resolve().parent / name) if scenario_file[:1] != "<" else Path(name)
+        return path if path.is_file() else f"no template file '{name}' (a .yaml path is read relative to the scenario)"
+    from ..registry import templates
+
+    shipped = templates()
+    if len(shipped.get(name, [])) > 1:
+        return f"template '{name}' is shipped twice: {' and '.join(str(p) for p in shipped[name])}"
+    if name not in shipped:
+        known = sorted(shipped)
+        return (f"no template '{name}'{suggest(name, known)} (shipped: {', '.join(known) or 'none'}; "
+                "or give a .yaml path relative to the scenario)")
+    return shipped[name][0]
 
 
 def expand_uses(doc: Document) -> Document:
@@ -103,11 +110,8 @@ def _expand(doc: Document, inst: str, entry: dict, base: tuple, problems: list):
         problems.append(doc.problem(base + ("use",), "expected a template name (local_navigation) or a .yaml path"))
         return None
     path = _locate(name, doc.file)
-    if not path.is_file():
-        known = sorted(p.stem for p in builtin_dir().glob("*.yaml"))
-        hint = suggest(name, known)
-        problems.append(doc.problem(base + ("use",), f"no template '{name}'{hint} (shipped: {', '.join(known)}; "
-                                    "or give a .yaml path relative to the scenario)"))
+    if isinstance(path, str):
+        problems.append(doc.problem(base + ("use",), path))
         return None
     try:
         tdoc = load_file(str(path))

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any, get_args, get_origin
 
 from pydantic import BaseModel, ValidationError
 
-from ..module import resolve
+from ..registry import resolve
 from .errors import Problem, ScenarioError, dotted, suggest
 from .loader import Document, apply_overrides, load_file, load_text
 from .schema import ScenarioSpec
@@ -44,7 +44,7 @@ class Scenario:
         return self.spec.name
 
     def metric_columns(self) -> list:
-        from ..metrics import metric_columns
+        from .columns import metric_columns
 
         return metric_columns(self.spec, self.graph.shapes, tuple(self.world_cls.events))
 
@@ -117,7 +117,7 @@ def validate(doc: Document, axes: list[str] | None = None) -> Scenario:
     problems: list[Problem] = []
     if not isinstance(doc.data, dict):
         raise ScenarioError([doc.problem((), "expected a mapping of scenario keys (name, world, agent, ...)")])
-    doc = expand_uses(doc)  # use: templates become ordinary modules first (DESIGN §6)
+    doc = expand_uses(doc)  # use: templates become ordinary modules first (animat/dsl/templates.py)
     try:
         spec = ScenarioSpec.model_validate(doc.data)
     except ValidationError as exc:
@@ -131,6 +131,8 @@ def validate(doc: Document, axes: list[str] | None = None) -> Scenario:
     except KeyError as exc:
         problems.append(doc.problem(("world", "type"), exc.args[0]))
     if world_cls is not None:
+        problems += [doc.problem(("world", "type"), f"world '{spec.world.type}' breaks the world contract: {msg}")
+                     for msg in world_cls.contract_problems()]
         world_params = _params(world_cls, spec.world.params(), doc, ("world",), problems)
     phase_world_params = []
     for i, phase in enumerate(spec.schedule.phases):
@@ -271,7 +273,7 @@ def _check_refs(spec: ScenarioSpec, graph: Graph, world_cls, doc: Document, axes
             problems.append(doc.problem(("record", i, "port"), f"'{r.port}' is recorded twice"))
         if r.phase and r.phase not in (phases or ["main"]):
             problems.append(doc.problem(("record", i, "phase"), f"unknown phase '{r.phase}'{suggest(r.phase, phases)}"))
-    from ..metrics import metric_columns
+    from .columns import metric_columns
 
     metric_names = [c.name for c in metric_columns(spec, graph.shapes, tuple(world_cls.events))]
     stops = [(("schedule", "stop", i), s) for i, s in enumerate(spec.schedule.stop)]
@@ -303,10 +305,10 @@ def _check_refs(spec: ScenarioSpec, graph: Graph, world_cls, doc: Document, axes
         if f.kind == "bars" and f.metric in metric_names:
             problems.append(doc.problem(path + ("metric",), f"a bars figure draws a vector metric; '{f.metric}' "
                                         "is a scalar"))
-        if f.kind == "maze_policy" and world_cls.type_name != "grid_maze":
-            problems.append(doc.problem(path, "a maze_policy figure needs a grid_maze world"))
-        if f.kind == "trajectories" and world_cls.type_name != "arena":
-            problems.append(doc.problem(path, "a trajectories figure needs an arena world"))
+        if f.kind in ("maze_policy", "trajectories") and f.kind not in world_cls.capabilities:
+            has = ", ".join(sorted(world_cls.capabilities)) or "none"
+            problems.append(doc.problem(path, f"a {f.kind} figure needs a world with the capability '{f.kind}' "
+                                        f"({world_cls.type_name} has {has})"))
         if f.metric and f.metric not in metric_names and not (
                 f.kind == "bars" and any(n.startswith(f.metric + "[") for n in metric_names)):
             hint = suggest(f.metric, metric_names)

@@ -32,8 +32,9 @@ def view_scenario(scenario, run: int = 0, cell: int = 0, fps: int = 30, pixels: 
     from ..worlds.arena import obstacle_outline
 
     sc = scenario.cell(scenario.cells[cell]) if scenario.cells else scenario
-    if sc.world_cls.type_name != "arena":
-        raise ValueError(f"--view draws an arena world; this scenario's world is '{sc.world_cls.type_name}'")
+    if "trajectories" not in sc.world_cls.capabilities:
+        raise ValueError(f"--view draws a world with the capability 'trajectories' (the arena); this scenario's "
+                         f"world is '{sc.world_cls.type_name}'")
     sim = Simulation(sc, np.array([run]))
     world = sim.world
     W, H = world.params.size

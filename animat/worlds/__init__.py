@@ -1,7 +1,6 @@
-"""Built-in worlds, one file each; importing this package registers them."""
+"""Built-in worlds, one file each, registered by name as entry points (group ``animat.worlds``
+in ``pyproject.toml``) and imported only when a scenario names them (see :mod:`animat.registry`)."""
 
-from . import arena  # noqa: F401, I001  (pymunk; chapter 6)
-from . import arms, cartpole, grid_maze, gymnasium_world, landscape, random_walk, sampler  # noqa: F401
 from .base import World
 
 __all__ = ["World"]

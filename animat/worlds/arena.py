@@ -465,6 +465,7 @@ class Arena(World):
         "return_goal": Out((), np.float64, "the trial's sum of reward_goal"),
     }
     events: ClassVar = ("collision", "goal")
+    capabilities: ClassVar = frozenset({"view", "trajectories"})
     state: ClassVar = ("s", "t", "trials", "progress")
     TERMS: ClassVar = ("collision", "speed", "turn", "goal")
 

@@ -37,6 +37,7 @@ class Arms(World):
     """Choose one of N arms; the reward is the arm's (thesis fig. 3.1)."""
 
     Params = ArmsParams
+    example: ClassVar = {"rewards": [0.0, 0.2, 0.4, 0.6]}
     inputs: ClassVar = {"action": In((), np.int64, doc="the arm chosen")}
     outputs: ClassVar = {
         "context": Out((), np.int64, "always 0"),

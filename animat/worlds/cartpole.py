@@ -168,7 +168,8 @@ class CartPole(World):
         self.t = np.zeros(B, np.int64)
 
     def derive(self) -> None:
-        """Every derived constant, in one place (STYLE 5: Gymnasium's phys2d got polemass_length wrong)."""
+        """Every derived constant, in one place: params store inputs only, since a derived constant
+        stored beside them can disagree with them (Gymnasium's phys2d got polemass_length wrong)."""
         p = self.params
         self.total_mass = p.masspole + p.masscart
         self.polemass_length = p.masspole * p.length

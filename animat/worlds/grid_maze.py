@@ -82,6 +82,7 @@ class GridMaze(World):
     """A grid of intersections with a start, goals, hazards and walls (thesis fig. 3.2)."""
 
     Params = GridMazeParams
+    example: ClassVar = {"layout": ["A . H", ". . .", ". . G"], "limit": 20}
     inputs: ClassVar = {"action": In((), np.int64, doc="0 north, 1 east, 2 south, 3 west")}
     outputs: ClassVar = {
         "cell": Out((), np.int64, "current cell (row·cols + col)"),
@@ -96,6 +97,7 @@ class GridMaze(World):
         "move_variance": Out((), np.float64, "variance of the per-path move counts in this trial"),
     }
     events: ClassVar = ("goal", "hazard", "timeout")
+    capabilities: ClassVar = frozenset({"maze_policy"})
     state: ClassVar = ("pos", "t", "counts")
 
     def dims(self, in_shapes):

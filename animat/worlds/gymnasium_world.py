@@ -160,6 +160,7 @@ class GymnasiumWorld(World):
     """Any installed Gymnasium environment by id: one instance per run, Box/Discrete spaces as ports."""
 
     Params = GymnasiumParams
+    example: ClassVar = {"id": "CartPole-v1"}
     # the ports depend on the environment: set per instance from its spaces (these are the CartPole-v1 ones)
     inputs: ClassVar = {"action": In((), np.int64, doc="Discrete: 0..n-1; Box: a vector in the box")}
     outputs: ClassVar = {

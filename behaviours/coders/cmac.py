@@ -15,7 +15,7 @@ Tile coordinates (exact integer arithmetic after one floor, as in Sutton's
 
 so tiling t is displaced by o_{t,d}/T of a tile width along d (tile boundaries at
 low_d + (m − o_{t,d}/T)·w_d). ``asymmetric`` is Sutton's displacement t·(1, 3, 5, …)/T
-(FACTS.md ch. 4), reduced modulo one tile (the same partition, relabelled so the
+(docs/literature.md ch. 4), reduced modulo one tile (the same partition, relabelled so the
 coordinates stay in 0..tiles); ``uniform`` displaces every tiling along the
 diagonal by t/T, as in the thesis's figures 4.2–4.4, whose uneven interpolation
 off the diagonal (fig. 4.4) the asymmetric displacement avoids. Each tiling has

@@ -39,7 +39,7 @@ up to ``units``, whenever |x − x̂| > threshold. ``spring`` (ours: appendix B 
 adds Δc_i = α κ Σ_j (c_i − c_j) exp(−|c_i − c_j|²/(2 r²)), pushing units apart.
 
 Timing in reinforcement mode: the error and credit arrive one tick late through
-``prev(...)`` (DESIGN §4). At tick t the coder applies ``error`` (δ(t−1), judging the
+``prev(...)`` (docs/architecture.md, the tick). At tick t the coder applies ``error`` (δ(t−1), judging the
 action of t−2) to the eligibility it built from ``credit`` (of t−2) at tick t−1, then
 builds the eligibility of the action of t−1 from the credit now arriving and what it
 stored at t−1, with trace decay λ. The last error of a trial is applied in

@@ -1,7 +1,7 @@
 """A hidden layer trained by its consumer's credit: Anderson's (1989) two-layer networks as a coder.
 
 One layer of ``units`` hidden units (Anderson 1989, IEEE Control Systems 9(3):31–37:
-5 each for the action and the evaluation network; FACTS.md chapter 5)
+5 each for the action and the evaluation network; docs/literature.md chapter 5)
 
     h = σ(W x + b)        σ the logistic 1/(1 + e^−a) (``activation: sigmoid``) or tanh
     φ = (h, 1)            with ``bias_feature: true`` (the default): a constant last feature, so

@@ -15,12 +15,12 @@ r̂(t) = r(t) + γ p(t) − p(t−1), judging the action of t−1). The ACE of 1
     p(t) = Σ_i v_i x_i(t),   r̂(t) = r(t) + γ p(t) − p(t−1),
     v_i(t+1) = v_i(t) + β r̂(t) x̄_i(t),   x̄_i(t+1) = λ x̄_i(t) + (1 − λ) x_i(t)
 
-(FACTS.md, chapter 5: α = 1000, β = 0.5, γ = 0.95, δ = 0.9, λ = 0.8, r = −1 on
+(docs/literature.md, chapter 5: α = 1000, β = 0.5, γ = 0.95, δ = 0.9, λ = 0.8, r = −1 on
 failure, p = 0 at failure). ``td_critic`` is that ACE with ``trace_kind: exponential,
 gamma: 0.95, lam: 0.8, lr: 0.5``; with its default accumulating trace ē ← φ + γλ' ē
-the same numbers need ``lam: 0.8/0.95, lr: 0.5 × (1 − 0.8) = 0.1``. σ (``noise``) defaults to 0.01: the
-value our brief gives for the 1983 paper; FACTS.md does not list it, so it is
-to be checked against the paper. It decides the action only where w·x is near 0
+the same numbers need ``lam: 0.8/0.95, lr: 0.5 × (1 − 0.8) = 0.1``. σ (``noise``) defaults to 0.01,
+a value that docs/literature.md does not list (the 1983 paper's σ is not available to
+us), so it is to be checked against the paper. It decides the action only where w·x is near 0
 (a box not yet visited: there it makes the push a coin flip, where without noise
 f(0) = +1 always pushes right); with α = 1000 the weights of visited boxes soon
 dwarf it.

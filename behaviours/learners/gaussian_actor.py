@@ -1,10 +1,10 @@
-"""Gaussian action unit with learned mean and standard deviation (Williams 1992; thesis 3.2, FACTS.md ch. 3).
+"""Gaussian action unit with learned mean and standard deviation (Williams 1992; thesis 3.2, docs/literature.md ch. 3).
 
 Williams (1992, Machine Learning 8:229–256) gives, for an action y drawn from a
 Gaussian N(μ, σ²), the REINFORCE eligibilities ∂ln π/∂μ = (y − μ)/σ² and
 ∂ln π/∂σ = ((y − μ)² − σ²)/σ³. Scaled by σ² (his recommended step sizes
 α ∝ σ²) they give the rules the thesis uses for adaptive exploration
-(section 3.2, fig. 3.6; FACTS.md chapter 3)
+(section 3.2, fig. 3.6; docs/literature.md chapter 3)
 
     Δμ = α_μ (e − b) (y − μ)
     Δσ = α_σ (e − b) ((y − μ)² − σ²) / σ

@@ -6,10 +6,9 @@ import numpy as np
 import pytest
 
 from animat.checks import example_world, standalone, step_context
-from animat.module import MODULES, BuildContext, load_builtins
+from animat.module import BuildContext
+from animat.registry import MODULES
 from animat.seeds import RunStreams
-
-load_builtins()
 
 OPEN = {"type": "arena", "size": [10.0, 10.0], "start": {"pose": [5.0, 5.0, 30.0]},
         "goals": [{"at": [6.0, 6.0], "radius": 0.2}]}

@@ -55,7 +55,7 @@ def test_misspelt_world_type(tmp_path):
 
 
 def test_unknown_type_without_a_near_name_lists_the_known_ones(tmp_path):
-    from animat.module import MODULES
+    from animat.registry import MODULES
 
     assert problems(tmp_path, BASE.replace("type: td_critic", "type: zzz")) == [
         f"s.yaml:7:20: agent.modules.critic.type: unknown module type 'zzz' (known: {', '.join(sorted(MODULES))})"]

@@ -1,4 +1,4 @@
-"""use: templates (DESIGN §6): expansion, renaming, parameters, exported ports, located errors."""
+"""use: templates (docs/scenario-language.md): expansion, renaming, parameters, exported ports, located errors."""
 
 import textwrap
 from pathlib import Path

@@ -6,9 +6,7 @@ import numpy as np
 import pytest
 
 from animat.checks import example_world, standalone, step_context
-from animat.module import MODULES, load_builtins
-
-load_builtins()
+from animat.registry import MODULES
 
 # walls of radius 0.05 round a 10 × 6 arena; a circle right of the robot; a box turned 45° below it
 GEOMETRY = {"type": "arena", "size": [10.0, 6.0], "wall_radius": 0.05,

@@ -1,4 +1,6 @@
-"""CMAC tile coordinates and indices against values worked out by hand (thesis eq. 4.1.2; STYLE.md 13)."""
+"""CMAC tile coordinates and indices against values worked out by hand.
+
+The rules are the thesis's eq. 4.1.2 and Sutton's tiles3 displacement (docs/literature.md ch. 4)."""
 
 import textwrap
 from typing import ClassVar

@@ -1,4 +1,4 @@
-"""Williams' Gaussian unit against values worked out by hand (Williams 1992; thesis 3.2; FACTS.md ch. 3)."""
+"""Williams' Gaussian unit against values worked out by hand (Williams 1992; thesis 3.2; docs/literature.md ch. 3)."""
 
 from __future__ import annotations
 

@@ -1,0 +1,53 @@
+"""Errors that point into the scenario file.
+
+Every problem with a scenario is reported as ``file:line:col: path.to.key: what
+was expected``. Several problems found in one pass are collected and raised
+together, so a user fixes a file in one round trip.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+Path = tuple  # a tuple of mapping keys (str) and sequence indices (int)
+
+
+def dotted(path: Sequence) -> str:
+    """``("agent", "modules", "critic", "lr")`` -> ``agent.modules.critic.lr``; lists as ``[i]``."""
+    out = ""
+    for part in path:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        else:
+            out += ("." if out else "") + str(part)
+    return out or "<top>"
+
+
+def suggest(name: str, candidates: Iterable[str]) -> str:
+    """``"; did you mean 'x'?"`` for the nearest candidate, or ``""``."""
+    close = difflib.get_close_matches(str(name), sorted(set(candidates)), n=1, cutoff=0.6)
+    return f"; did you mean '{close[0]}'?" if close else ""
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One located problem."""
+
+    file: str
+    line: int
+    col: int
+    path: str
+    message: str
+
+    def __str__(self) -> str:
+        return f"{self.file}:{self.line}:{self.col}: {self.path}: {self.message}"
+
+
+class ScenarioError(Exception):
+    """One or more problems with a scenario; ``str()`` gives one line per problem."""
+
+    def __init__(self, problems: Sequence[Problem]):
+        self.problems = sorted(set(problems), key=lambda p: (p.file, p.line, p.col, p.message))
+        super().__init__("\n".join(str(p) for p in self.problems))

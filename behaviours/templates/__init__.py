@@ -1,0 +1,1 @@
+"""The shipped ``use:`` templates (``<name>.yaml`` in this folder; entry point group ``animat.templates``)."""
