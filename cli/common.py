@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import NoReturn
 
 import typer
@@ -13,4 +14,36 @@ def fail(exc: BaseException) -> NoReturn:
     typer.echo(str(exc), err=True)
     n = len(getattr(exc, "problems", [])) or 1
     typer.echo(f"{n} problem{'s' if n != 1 else ''} found", err=True)
+    raise typer.Exit(2)
+
+
+def load(file: Path, sets: list[str], quick: bool):
+    from animat.dsl import ScenarioError, load_scenario
+
+    try:
+        return load_scenario(str(file), sets or [], quick=quick)
+    except ScenarioError as exc:
+        fail(exc)
+
+
+def open_run_dir(path: Path, what: str = "a run directory"):
+    """(RunDir, source, scenario) of an existing run directory; every way it can be wrong is exit 2."""
+    from animat.dsl import ScenarioError
+    from animat.rundir import RunDir, RunDirError
+
+    rd = RunDir(path)
+    try:
+        source = rd.source()
+        return rd, source, rd.scenario(source)
+    except OSError as exc:
+        stop(f"{path}: not {what} ({exc.strerror}: {exc.filename})")
+    except RunDirError as exc:
+        stop(str(exc))
+    except ScenarioError as exc:
+        fail(exc)
+
+
+def stop(message: str) -> None:
+    """A problem with a file or directory that is not a scenario's: the message, exit 2."""
+    typer.echo(message, err=True)
     raise typer.Exit(2)

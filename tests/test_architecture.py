@@ -26,4 +26,4 @@ def test_modules_may_import_only_the_public_surface():
     contract = _contracts()["modules import only the engine's public surface"]
     engine = set(_contracts()["the engine never imports the module library or the CLI"]["source_modules"])
     public = engine - set(contract["forbidden_modules"])
-    assert public == {"animat.module", "animat.errors", "animat.dsl", "animat.seeds", "animat.runs"}
+    assert public == {"animat.module", "animat.errors", "animat.dsl", "animat.seeds", "animat.rundir"}
