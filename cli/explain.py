@@ -27,7 +27,7 @@ def explain(
     out: Path | None = typer.Option(None, "-o", "--out", help="The picture: .svg or .png (default NAME.svg)."),
 ) -> None:
     """Draw a scenario's module graph (SVG/PNG); with --run, what each module read and emitted at one tick."""
-    from animat.cli.main import _load, _open_run_dir
+    from animat.cli.common import load, open_run_dir
 
     if out is not None and out.suffix.lower() not in (".svg", ".png"):
         typer.echo(f"--out: {out} must end in .svg or .png", err=True)
@@ -36,12 +36,12 @@ def explain(
         if set_:
             typer.echo("--set: a run directory's scenario is what was run; --set cannot change it", err=True)
             raise typer.Exit(2)
-        _, source, scenario = _open_run_dir(run_dir)
+        _, _, scenario = open_run_dir(run_dir)
     elif file is None:
         typer.echo("give a scenario file (or --run DIR)", err=True)
         raise typer.Exit(2)
     else:
-        scenario = _load(file, set_, False)
+        scenario = load(file, set_, False)
     from animat.explain import NoSuchTick, draw, trace_lines, trace_tick
 
     trace = None

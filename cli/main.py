@@ -13,6 +13,7 @@ from pathlib import Path
 import typer
 
 from animat.cli import explain, fuzzy
+from animat.cli.common import fail, load, open_run_dir, stop
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
                   help="Modular adaptive agents in YAML: run the experiments of Prescott (1993) and your own.")
@@ -37,50 +38,14 @@ def _root(version: bool = typer.Option(False, "--version", is_eager=True, callba
     """Modular adaptive agents in YAML: run the experiments of Prescott (1993) and your own."""
 
 
-def _fail(exc) -> None:
-    """Print located problems to stderr and exit 2 (no traceback)."""
-    typer.echo(str(exc), err=True)
-    n = len(getattr(exc, "problems", [])) or 1
-    typer.echo(f"{n} problem{'s' if n != 1 else ''} found", err=True)
-    raise typer.Exit(2)
-
-
-def _load(file: Path, sets: list[str], quick: bool):
-    from animat.dsl import ScenarioError, load_scenario
-
-    try:
-        return load_scenario(str(file), sets or [], quick=quick)
-    except ScenarioError as exc:
-        _fail(exc)
+# the helpers every command shares live in cli/common.py (a command module imports them from there)
+_fail, _load, _open_run_dir, _stop = fail, load, open_run_dir, stop
 
 
 def _text(file: Path) -> str:
     from animat.dsl.loader import read_file
 
     return read_file(str(file))  # already read and validated by _load: it cannot fail here
-
-
-def _open_run_dir(path: Path, what: str = "a run directory"):
-    """(RunDir, source, scenario) of an existing run directory; every way it can be wrong is exit 2."""
-    from animat.dsl import ScenarioError
-    from animat.rundir import RunDir, RunDirError
-
-    rd = RunDir(path)
-    try:
-        source = rd.source()
-        return rd, source, rd.scenario(source)
-    except OSError as exc:
-        _stop(f"{path}: not {what} ({exc.strerror}: {exc.filename})")
-    except RunDirError as exc:
-        _stop(str(exc))
-    except ScenarioError as exc:
-        _fail(exc)
-
-
-def _stop(message: str) -> None:
-    """A problem with a file or directory that is not a scenario's: the message, exit 2."""
-    typer.echo(message, err=True)
-    raise typer.Exit(2)
 
 
 def _grid_sets(grid: list[str]) -> list[str]:
@@ -224,9 +189,9 @@ def replay(
         _stop(f"{run_dir}: not a run directory with probes.npz ({exc.strerror})")
     except RunDirError as exc:
         _stop(str(exc))
-    if scenario.world_cls.type_name != "arena":
-        typer.echo(f"{run_dir}: replay draws an arena world; this run's world is "
-                   f"'{scenario.world_cls.type_name}'", err=True)
+    if "trajectories" not in scenario.world_cls.capabilities:
+        typer.echo(f"{run_dir}: replay draws a world with the capability 'trajectories' (the arena); this run's "
+                   f"world is '{scenario.world_cls.type_name}'", err=True)
         raise typer.Exit(2)
     phases = [p.name for p in scenario.spec.schedule.phases] or ["main"]
     if phase is not None and phase not in phases:
@@ -279,11 +244,10 @@ def validate(
 @app.command()
 def modules() -> None:
     """List the registered module and world types."""
-    from animat.module import MODULES, WORLDS, load_builtins
+    from animat.registry import MODULES, WORLDS
 
-    load_builtins()
     width = shutil.get_terminal_size((100, 24)).columns
-    for title, table in (("worlds", WORLDS), ("modules", MODULES)):
+    for title, table in (("worlds", WORLDS.available()), ("modules", MODULES.available())):
         typer.echo(f"{title}:")
         for name, cls in sorted(table.items()):
             typer.echo(f"  {name:<18} {_summary_line(cls.__doc__, width - 21)}")
@@ -301,13 +265,17 @@ def _summary_line(doc: str | None, width: int) -> str:
 def describe(type_name: str = typer.Argument(..., metavar="TYPE")) -> None:
     """Show a module's or world's params and ports."""
     from animat.dsl.errors import suggest
-    from animat.module import MODULES, WORLDS, load_builtins
+    from animat.registry import MODULES, WORLDS, RegistryError
 
-    load_builtins()
-    cls = MODULES.get(type_name) or WORLDS.get(type_name)
-    if cls is None:
+    table = MODULES if type_name in MODULES else WORLDS
+    if type_name not in table:
         typer.echo(f"unknown type '{type_name}'{suggest(type_name, [*MODULES, *WORLDS])}", err=True)
         raise typer.Exit(2)
+    try:
+        cls = table[type_name]
+    except RegistryError as exc:
+        typer.echo(str(exc), err=True)
+        raise typer.Exit(2) from None
     typer.echo(f"{type_name} — {(cls.__doc__ or '').strip().splitlines()[0] if cls.__doc__ else ''}")
     typer.echo("params:")
     for name, f in cls.Params.model_fields.items():
