@@ -46,8 +46,10 @@ from .rundir import (  # noqa: F401 - Job, plan_jobs, load_npz, atomic_write: th
 
 
 def run_job(doc: Document, job: Job, out: Path, progress=None, holder: dict | None = None) -> str:
-    """Run (or resume) one job in this process; returns ``complete`` or ``interrupted``."""
-    from .scheduler import Simulation
+    """Run (or resume) one job in this process; returns ``complete`` or ``interrupted``. A port that
+    became NaN or inf raises :class:`~animat.scheduler.NonFiniteError` after the checkpoint of that
+    tick is written (``meta/status`` ``failed``, ``meta/failure`` the message)."""
+    from .scheduler import NonFiniteError, Simulation
 
     rd = RunDir(out)
     scenario = validate(doc).cell(job.params)
@@ -63,12 +65,19 @@ def run_job(doc: Document, job: Job, out: Path, progress=None, holder: dict | No
         if holder.get("interrupt"):
             sim.interrupt = True
     finished = sim.run()
-    status = "complete" if finished else "interrupted"
+    status = "complete" if finished else "failed" if sim.failure else "interrupted"
     state = sim.state_dict()
-    state.set_meta(status, job.runs, job.cell)
-    state.save(ckpt)
-    if finished:
-        Part.save(rd.part(job), sim.recorder.table(), sim.recorder.probe_arrays())
+    state.set_meta(status, job.runs, job.cell, failure=sim.failure)
+    try:
+        state.save(ckpt)
+        if finished:
+            Part.save(rd.part(job), sim.recorder.table(), sim.recorder.probe_arrays())
+    except OSError as exc:
+        if exc.errno not in WRITE_ERRORS:
+            raise
+        raise RunDirError(_unwritable(exc, out)) from None
+    if sim.failure:  # the backend records the job as failed (summary.json: failures)
+        raise NonFiniteError(sim.failure)
     return status
 
 
@@ -98,10 +107,17 @@ def new_run_dir(scenario: Scenario, root: str | Path = "runs") -> Path:
     try:
         path.mkdir(parents=True, exist_ok=False)
     except OSError as exc:
-        blocker = next((p for p in [*reversed(path.parents), path] if p.exists() and not p.is_dir()), None)
+        blocker = next((p for p in [*reversed(path.parents), path] if _is_file(p)), None)
         raise RunDirError(f"{blocker or exc.filename or path}: cannot make the run directory ({_why(exc)}); "
                           "choose another --out") from None
     return path
+
+
+def _is_file(path: Path) -> bool:
+    try:
+        return path.exists() and not path.is_dir()
+    except OSError:  # a name too long to ask about
+        return False
 
 
 WRITE_ERRORS = {errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EPERM, errno.ENAMETOOLONG,
@@ -152,13 +168,20 @@ def run_scenario(scenario: Scenario, source: dict, out: Path, workers: int | Non
             todo = [j for j in jobs if not rd.part(j).exists()]
             t0 = time.perf_counter()
             status, failures = run_jobs(scenario, todo, out, workers=workers, show=progress, backend=backend)
+            unwritable = [f["error"] for f in failures.values() if f.get("error", "").startswith("RunDirError: ")]
+            if unwritable:  # a job could not write its checkpoint or part: the run directory's problem
+                raise RunDirError(unwritable[0][len("RunDirError: "):])
             elapsed = time.perf_counter() - t0
             return finish(scenario, jobs, out, status, figures=figures, elapsed=elapsed, failures=failures)
     except OSError as exc:
         if exc.errno not in WRITE_ERRORS:
             raise
-        raise RunDirError(f"{exc.filename or out}: cannot write ({_why(exc)}); nothing was left half-written: "
-                          f"make room (or fix the permissions) and continue with  animat run --resume {out}") from None
+        raise RunDirError(_unwritable(exc, out)) from None
+
+
+def _unwritable(exc: OSError, out: Path) -> str:
+    return (f"{exc.filename or out}: cannot write ({_why(exc)}); nothing was left half-written: make room (or fix "
+            f"the permissions) and continue with  animat run --resume {out}")
 
 
 def finish(scenario: Scenario, jobs: list[Job], out: Path, status: str, figures: bool = True,

@@ -1,6 +1,7 @@
 """``animat``: run, validate and inspect scenarios.
 
-Exit codes: 0 ok, 1 an ``expect`` failed, 2 invalid input, 130 interrupted.
+Exit codes: 0 ok, 1 an ``expect`` failed or the run failed (a job raised, or a port became NaN/inf),
+2 invalid input, 130 interrupted.
 Heavy imports (numpy, matplotlib) happen inside the commands so ``--help`` is fast.
 """
 

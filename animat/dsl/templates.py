@@ -47,21 +47,34 @@ USE_KEYS = ("use", "with", "inputs")
 REF = re.compile(r"^(?P<prev>prev\()?(?P<mod>[A-Za-z_][A-Za-z0-9_]*)\.(?P<port>[A-Za-z_][A-Za-z0-9_]*)\)?$")
 
 
-def _locate(name: str, scenario_file: str) -> Path | str:
-    """The template file, or a message saying why there is none."""
+def _locate(name: str, scenario_file: str) -> tuple[Path | None, str]:
+    """(the template file, "") or (None, why not). A .yaml path is read relative to the scenario and
+    must resolve (symlinks followed) inside the scenario's folder; a name is a template shipped through
+    the ``animat.templates`` entry points (:func:`animat.registry.templates`)."""
     if name.endswith((".yaml", ".yml")):
-        path = (Path(scenario_file).resolve().parent / name) if scenario_file[:1] != "<" else Path(name)
-        return path if path.is_file() else f"no template file '{name}' (a .yaml path is read relative to the scenario)"
+        try:
+            folder = (Path(scenario_file) if scenario_file[:1] != "<" else Path("x")).resolve().parent
+            resolved = (folder / name).resolve()
+        except (OSError, RuntimeError):  # a symlink loop (RuntimeError before Python 3.13)
+            return None, f"cannot resolve '{name}' (a symlink loop?)"
+        if not resolved.is_relative_to(folder):
+            return None, f"'{name}' is outside the scenario's folder ({folder}); a template must be inside it"
+        if not resolved.is_file():
+            return None, f"no template file '{name}' (a .yaml path is read relative to the scenario)"
+        return resolved, ""
+    if "/" in name or "\\" in name or ".." in name:
+        return None, (f"'{name}' is outside the shipped templates: a template name has no folders "
+                      "(or give a .yaml path relative to the scenario)")
     from ..registry import templates
 
     shipped = templates()
     if len(shipped.get(name, [])) > 1:
-        return f"template '{name}' is shipped twice: {' and '.join(str(p) for p in shipped[name])}"
+        return None, f"template '{name}' is shipped twice: {' and '.join(str(p) for p in shipped[name])}"
     if name not in shipped:
         known = sorted(shipped)
-        return (f"no template '{name}'{suggest(name, known)} (shipped: {', '.join(known) or 'none'}; "
-                "or give a .yaml path relative to the scenario)")
-    return shipped[name][0]
+        return None, (f"no template '{name}'{suggest(name, known)} (shipped: {', '.join(known) or 'none'}; "
+                      "or give a .yaml path relative to the scenario)")
+    return shipped[name][0], ""
 
 
 def expand_uses(doc: Document) -> Document:
@@ -109,9 +122,9 @@ def _expand(doc: Document, inst: str, entry: dict, base: tuple, problems: list):
     if not isinstance(name, str) or not name:
         problems.append(doc.problem(base + ("use",), "expected a template name (local_navigation) or a .yaml path"))
         return None
-    path = _locate(name, doc.file)
-    if isinstance(path, str):
-        problems.append(doc.problem(base + ("use",), path))
+    path, why = _locate(name, doc.file)
+    if path is None:
+        problems.append(doc.problem(base + ("use",), why))
         return None
     try:
         tdoc = load_file(str(path))
