@@ -36,8 +36,10 @@ def _observed(e: dict) -> str:
     return "—" if x is None else str(x)
 
 
-def reproduce_table(folder: Path, chapter: int | None, quick: bool, out: Path, workers: int | None) -> int:
-    """Run each ``ch*_*.yaml`` and print one table; 0 when every verdict passes."""
+def reproduce_table(folder: Path, chapter: int | None, quick: bool, out: Path, workers: int | None,
+                    backend=None) -> int:
+    """Run each ``ch*_*.yaml`` (on ``backend``, default the local pool) and print one table; 0 when
+    every verdict passes."""
     from rich.console import Console
     from rich.table import Table
 
@@ -63,7 +65,7 @@ def reproduce_table(folder: Path, chapter: int | None, quick: bool, out: Path, w
         console.print(f"[bold]{path.name}[/bold]: {scenario.spec.about}")
         run_dir = new_run_dir(scenario, out)
         source = {"file": str(path), "text": path.read_text(), "sets": [], "quick": quick}
-        outcome = run_scenario(scenario, source, run_dir, workers=workers, progress=True)
+        outcome = run_scenario(scenario, source, run_dir, workers=workers, progress=True, backend=backend)
         if outcome.status != "complete":
             console.print(f"interrupted: resume with  animat run --resume {run_dir}")
             return 130

@@ -19,6 +19,8 @@ app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=N
 app.add_typer(fuzzy.app, name="fuzzy")  # animat fuzzy check | plot | extract (cli/fuzzy.py)
 
 SET_HELP = "Override a value: path.to.key=value (repeatable)."
+BACKEND_HELP = "Where jobs run: local (processes on this machine) or ray (docs/scaling.md)."
+ADDRESS_HELP = "With --backend ray: the cluster to join (HOST:PORT from `ray start --head`); default: a local Ray."
 
 
 def _fail(exc) -> None:
@@ -63,16 +65,35 @@ def _grid_sets(grid: list[str]) -> list[str]:
     return out
 
 
+def _backend(name: str, address: str | None, workers: int | None):
+    """The backend of ``--backend``/``--address``/``--workers``; exit 2 when it cannot start."""
+    from animat.backends import BackendError, make_backend
+
+    try:
+        return make_backend(name, address, workers)
+    except BackendError as exc:
+        typer.echo(str(exc), err=True)
+        raise typer.Exit(2) from None
+
+
 def _execute(scenario, source: dict, out_dir: Path | None, resume: Path | None, workers, batch,
-             quiet: bool, figures: bool) -> None:
+             quiet: bool, figures: bool, backend: str = "local", address: str | None = None) -> None:
+    from animat.backends import BackendError
     from animat.runs import new_run_dir, run_scenario
 
+    engine = _backend(backend, address, workers)
     out = resume if resume else new_run_dir(scenario, out_dir or Path("runs"))
     if not quiet:
         typer.echo(f"{scenario.name}: {scenario.spec.about}".rstrip(": "))
         typer.echo(f"run directory: {out}")
-    outcome = run_scenario(scenario, source, out, workers=workers, batch=batch, progress=not quiet,
-                           figures=figures)
+    try:
+        outcome = run_scenario(scenario, source, out, workers=workers, batch=batch, progress=not quiet,
+                               figures=figures, backend=engine)
+    except BackendError as exc:
+        typer.echo(str(exc), err=True)
+        raise typer.Exit(2) from None
+    finally:
+        engine.close()
     _closing_table(outcome, quiet)
     raise typer.Exit(outcome.exit_code)
 
@@ -101,6 +122,11 @@ def _closing_table(outcome, quiet: bool) -> None:
             t.add_row(e["metric"], e["rule"] + (f" along {e['along'].split('.')[-1]}" if e.get("along") else ""),
                       where, _fmt(e.get("observed")), "pass" if e["pass"] else "FAIL")
         console.print(t)
+    for f in s.get("failures", []):
+        where = f" in module '{f['module']}' ({f['type']})" if f.get("module") else ""
+        cell = f" (cell {f['cell']})" if s["cells"] else ""
+        typer.echo(f"job {f['job']}{cell} failed{where}: {f['error']} — traceback in {outcome.path}/summary.json",
+                   err=True)
     if outcome.status == "interrupted":
         console.print(f"interrupted: resume with  animat run --resume {outcome.path}")
     elif not quiet:
@@ -123,6 +149,8 @@ def run(
     resume: Path | None = typer.Option(None, "--resume", help="Continue an interrupted run directory."),
     workers: int | None = typer.Option(None, "--workers", min=1, help="Worker processes for sweeps."),
     batch: int | None = typer.Option(None, "--batch", min=1, help="Runs per batch (default: all)."),
+    backend: str = typer.Option("local", "--backend", help=BACKEND_HELP),
+    address: str | None = typer.Option(None, "--address", help=ADDRESS_HELP),
     quick: bool = typer.Option(False, "--quick", help="Apply the scenario's quick: overrides."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar or metrics table."),
     no_figures: bool = typer.Option(False, "--no-figures", help="Skip drawing figures."),
@@ -141,13 +169,14 @@ def run(
             typer.echo(f"{resume}: not a run directory ({exc.strerror})", err=True)
             raise typer.Exit(2) from None
         scenario = _load_source(source)
-        _execute(scenario, source, None, resume, workers, source.get("batch") or batch, quiet, not no_figures)
+        _execute(scenario, source, None, resume, workers, source.get("batch") or batch, quiet, not no_figures,
+                 backend, address)
     if file is None:
         typer.echo("give a scenario file (or --resume DIR)", err=True)
         raise typer.Exit(2)
     scenario = _load(file, set_, quick)
     source = {"file": str(file), "text": file.read_text(), "sets": set_, "quick": quick}
-    _execute(scenario, source, out, None, workers, batch, quiet, not no_figures)
+    _execute(scenario, source, out, None, workers, batch, quiet, not no_figures, backend, address)
 
 
 def _view(file: Path | None, sets: list[str], quick: bool) -> None:
@@ -214,6 +243,8 @@ def sweep(
     out: Path | None = typer.Option(None, "--out"),
     workers: int | None = typer.Option(None, "--workers", min=1, help="Worker processes (default: cores)."),
     batch: int | None = typer.Option(None, "--batch", min=1),
+    backend: str = typer.Option("local", "--backend", help=BACKEND_HELP),
+    address: str | None = typer.Option(None, "--address", help=ADDRESS_HELP),
     quick: bool = typer.Option(False, "--quick"),
     quiet: bool = typer.Option(False, "--quiet", "-q"),
     no_figures: bool = typer.Option(False, "--no-figures"),
@@ -222,7 +253,7 @@ def sweep(
     sets = list(set_) + _grid_sets(grid)
     scenario = _load(file, sets, quick)
     source = {"file": str(file), "text": file.read_text(), "sets": sets, "quick": quick}
-    _execute(scenario, source, out, None, workers, batch, quiet, not no_figures)
+    _execute(scenario, source, out, None, workers, batch, quiet, not no_figures, backend, address)
 
 
 @app.command()
@@ -309,11 +340,21 @@ def reproduce(
     scenarios_dir: Path = typer.Option(Path("scenarios"), "--scenarios", help="Where the ch*_*.yaml files are."),
     out: Path = typer.Option(Path("runs"), "--out"),
     workers: int | None = typer.Option(None, "--workers", min=1),
+    backend: str = typer.Option("local", "--backend", help=BACKEND_HELP),
+    address: str | None = typer.Option(None, "--address", help=ADDRESS_HELP),
 ) -> None:
     """Run the thesis scenarios and print the thesis's number, ours, and the verdict."""
+    from animat.backends import BackendError
     from animat.reproduce import reproduce_table
 
-    code = reproduce_table(scenarios_dir, chapter, quick, out, workers)
+    engine = _backend(backend, address, workers)
+    try:
+        code = reproduce_table(scenarios_dir, chapter, quick, out, workers, backend=engine)
+    except BackendError as exc:
+        typer.echo(str(exc), err=True)
+        raise typer.Exit(2) from None
+    finally:
+        engine.close()
     raise typer.Exit(code)
 
 

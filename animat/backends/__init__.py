@@ -10,8 +10,9 @@ the other jobs go on. Every backend leaves the same files in the run directory
 ``--resume`` never ask which one ran.
 
 :func:`make_backend` builds one from the command line's ``--backend``, ``--address``
-and ``--workers``; :func:`evaluate` runs tasks of several scenarios (e.g. the settings
-of a tuning study, each with its own run directory) on one backend at once.
+and ``--workers`` (call its ``close()`` when done: a Ray it started stops);
+:func:`evaluate` runs tasks of several scenarios (e.g. the settings of a tuning study,
+each with its own run directory) on one backend at once.
 """
 
 from __future__ import annotations
@@ -54,6 +55,8 @@ class Backend(Protocol):
     name: str
 
     def run(self, tasks: list[Task], progress: Progress, holder: dict[str, Any]) -> list[Result]: ...
+
+    def close(self) -> None: ...
 
 
 class BackendError(Exception):

@@ -35,6 +35,9 @@ class LocalBackend:
     def __init__(self, workers: int | None = None):
         self.workers = workers
 
+    def close(self) -> None:
+        """Nothing outlives a run: the pool's processes end with it."""
+
     def run(self, tasks: list[Task], progress: Progress, holder: dict[str, Any]) -> list[Result]:
         workers = min(self.workers or default_workers(), len(tasks))
         if workers <= 1:

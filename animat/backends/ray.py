@@ -14,9 +14,10 @@ checkpoints, tasks not yet started return at once, and whatever has not come bac
 after :data:`GRACE_S` seconds is cancelled. A task whose worker process (or node) is
 lost is run again once by Ray (``max_retries=1``); a second loss is a failed job.
 
-With no ``address`` a local Ray is started for the run (``num_cpus`` = ``--workers``,
-else one per core) on 127.0.0.1, without dashboard or usage statistics, and stopped
-afterwards; with one, the driver joins that cluster (``ray start --head`` printed it).
+With no ``address`` a local Ray is started (``num_cpus`` = ``--workers``, else one per
+core) on 127.0.0.1, without dashboard or usage statistics, and stopped by
+:meth:`RayBackend.close`; with one, the driver joins that cluster (the address
+``ray start --head`` printed).
 """
 
 from __future__ import annotations
@@ -78,6 +79,7 @@ class RayBackend:
         return ray
 
     def close(self) -> None:
+        """Stop the Ray this backend started (a joined cluster goes on)."""
         if self._owned:
             import ray
 
@@ -87,11 +89,7 @@ class RayBackend:
     def run(self, tasks: list[Task], progress: Progress, holder: dict[str, Any]) -> list[Result]:
         if not tasks:
             return []
-        ray = self.connect()
-        try:
-            return self._run(ray, tasks, progress, holder)
-        finally:
-            self.close()
+        return self._run(self.connect(), tasks, progress, holder)
 
     def _run(self, ray, tasks: list[Task], progress: Progress, holder: dict[str, Any]) -> list[Result]:
         coordinator = ray.remote(num_cpus=0)(Coordinator).remote()
