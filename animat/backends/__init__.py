@@ -24,7 +24,8 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from ..dsl.loader import Document
-from ..runs import Job, run_job
+from ..rundir import Job
+from ..runs import run_job
 
 BACKENDS = ("local", "ray")
 Progress = Callable[[int, int], None]

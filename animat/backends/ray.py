@@ -120,7 +120,7 @@ class RayBackend:
 
     @staticmethod
     def _collect(ray, ref, task: Task) -> Result:
-        from ..runs import atomic_write
+        from ..rundir import atomic_write
 
         try:
             status, error, files = ray.get(ref)
@@ -133,9 +133,11 @@ class RayBackend:
 
 def job_inputs(task: Task) -> dict[str, bytes]:
     """The files of the run directory a job reads: its checkpoint, when it is being resumed."""
-    rel = Path("checkpoints") / f"job-{task.job.index:04d}.npz"
-    path = Path(task.out) / rel
-    return {str(rel): path.read_bytes()} if path.exists() else {}
+    from ..rundir import RunDir
+
+    rd = RunDir(task.out)
+    path = rd.checkpoint(task.job)
+    return {str(path.relative_to(rd.path)): path.read_bytes()} if path.exists() else {}
 
 
 class Coordinator:

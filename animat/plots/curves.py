@@ -27,7 +27,7 @@ def cell_label(params: dict, sweep: dict) -> str:
 
 
 def _save(fig, path: Path) -> None:
-    from ..runs import atomic_write
+    from ..rundir import atomic_write
 
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
@@ -190,7 +190,7 @@ def compare_curves(series: list[tuple[str, dict[str, np.ndarray]]], metric: str,
             grid[i, : len(v)] = v
             grid[i, len(v):] = v[-1]
         x = np.arange(1, n + 1)
-        line, = ax.plot(x, np.median(grid, axis=0), label=f"{label} ({len(runs)} runs)")
+        line, = ax.plot(x, np.median(grid, axis=0), label=f"{label} ({len(runs)} run{'' if len(runs) == 1 else 's'})")
         lo, hi = np.percentile(grid, [25, 75], axis=0)
         ax.fill_between(x, lo, hi, color=line.get_color(), alpha=0.2, lw=0)
     ax.set_xlabel("trial")
