@@ -23,6 +23,8 @@ app.add_typer(fuzzy.app, name="fuzzy")  # animat fuzzy check | plot | extract (c
 app.command()(explain.explain)  # animat explain FILE [--run DIR --trial K --tick T] (cli/explain.py)
 
 SET_HELP = "Override a value: path.to.key=value (repeatable)."
+BACKEND_HELP = "Where jobs run: local (processes on this machine) or ray (docs/scaling.md)."
+ADDRESS_HELP = "With --backend ray: the cluster to join (HOST:PORT from `ray start --head`); default: a local Ray."
 
 
 def _version(value: bool) -> None:
@@ -62,8 +64,19 @@ def _grid_sets(grid: list[str]) -> list[str]:
     return out
 
 
+def _backend(name: str, address: str | None, workers: int | None):
+    """The backend of ``--backend``/``--address``/``--workers``; exit 2 when it cannot start."""
+    from animat.backends import BackendError, make_backend
+
+    try:
+        return make_backend(name, address, workers)
+    except BackendError as exc:
+        _stop(str(exc))
+
+
 def _execute(scenario, source: dict, out_dir: Path | None, resume: Path | None, workers, batch,
-             quiet: bool, figures: bool) -> None:
+             quiet: bool, figures: bool, backend: str = "local", address: str | None = None) -> None:
+    from animat.backends import BackendError
     from animat.rundir import RunDir, RunDirError
     from animat.runs import new_run_dir, run_scenario
 
@@ -75,19 +88,33 @@ def _execute(scenario, source: dict, out_dir: Path | None, resume: Path | None, 
     if resume is not None and _finished(resume):
         typer.echo(f"{resume}: already complete; nothing to resume (results: {resume / 'summary.json'})")
         raise typer.Exit(0)
+    engine = _backend(backend, address, workers)
     try:
         out = resume if resume else new_run_dir(scenario, out_dir or Path("runs"))
         if not quiet:
             typer.echo(f"{scenario.name}: {scenario.spec.about}".rstrip(": "))
             typer.echo(f"run directory: {out}")
         outcome = run_scenario(scenario, source, out, workers=workers, batch=batch, progress=not quiet,
-                               figures=figures)
-    except RunDirError as exc:
+                               figures=figures, backend=engine)
+    except (RunDirError, BackendError) as exc:
         _stop(str(exc))
+    finally:
+        engine.close()
     from animat.cli.closing import closing_text
 
     closing_text(outcome, quiet)
+    _failures(outcome)
     raise typer.Exit(outcome.exit_code)
+
+
+def _failures(outcome) -> None:
+    """Each job that raised, on stderr: its cell, the module it came from, the error."""
+    s = outcome.summary
+    for f in s.get("failures", []):
+        where = f" in module '{f['module']}' ({f['type']})" if f.get("module") else ""
+        cell = f" (cell {f['cell']})" if s["cells"] else ""
+        typer.echo(f"job {f['job']}{cell} failed{where}: {f['error']} — traceback in {outcome.path}/summary.json",
+                   err=True)
 
 
 def _finished(run_dir: Path) -> bool:
@@ -125,6 +152,8 @@ def run(
                                        "started: no FILE, --set, --quick or --out)."),
     workers: int | None = typer.Option(None, "--workers", min=1, help="Worker processes for sweeps."),
     batch: int | None = typer.Option(None, "--batch", min=1, help="Runs per batch (default: all)."),
+    backend: str = typer.Option("local", "--backend", help=BACKEND_HELP),
+    address: str | None = typer.Option(None, "--address", help=ADDRESS_HELP),
     quick: bool = typer.Option(False, "--quick", help="Apply the scenario's quick: overrides."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar or metrics table: print the run "
                                "directory (and the expect verdicts)."),
@@ -144,13 +173,14 @@ def run(
             typer.echo("--resume continues a run as it was started (it honours --workers, --quiet and "
                        "--no-figures); to change the scenario, start a new run", err=True)
             raise typer.Exit(2)
-        _execute(scenario, source, None, resume, workers, source.get("batch") or batch, quiet, not no_figures)
+        _execute(scenario, source, None, resume, workers, source.get("batch") or batch, quiet, not no_figures,
+                 backend, address)
     if file is None:
         typer.echo("give a scenario file (or --resume DIR)", err=True)
         raise typer.Exit(2)
     scenario = _load(file, set_, quick)
     source = {"file": str(file), "text": _text(file), "sets": set_, "quick": quick}
-    _execute(scenario, source, out, None, workers, batch, quiet, not no_figures)
+    _execute(scenario, source, out, None, workers, batch, quiet, not no_figures, backend, address)
 
 
 def _view(file: Path | None, sets: list[str], quick: bool) -> None:
@@ -217,6 +247,8 @@ def sweep(
     out: Path | None = typer.Option(None, "--out"),
     workers: int | None = typer.Option(None, "--workers", min=1, help="Worker processes (default: cores)."),
     batch: int | None = typer.Option(None, "--batch", min=1),
+    backend: str = typer.Option("local", "--backend", help=BACKEND_HELP),
+    address: str | None = typer.Option(None, "--address", help=ADDRESS_HELP),
     quick: bool = typer.Option(False, "--quick"),
     quiet: bool = typer.Option(False, "--quiet", "-q"),
     no_figures: bool = typer.Option(False, "--no-figures"),
@@ -225,7 +257,7 @@ def sweep(
     sets = list(set_) + _grid_sets(grid)
     scenario = _load(file, sets, quick)
     source = {"file": str(file), "text": _text(file), "sets": sets, "quick": quick}
-    _execute(scenario, source, out, None, workers, batch, quiet, not no_figures)
+    _execute(scenario, source, out, None, workers, batch, quiet, not no_figures, backend, address)
 
 
 @app.command()
@@ -323,11 +355,20 @@ def reproduce(
     scenarios_dir: Path = typer.Option(Path("scenarios"), "--scenarios", help="Where the ch*_*.yaml files are."),
     out: Path = typer.Option(Path("runs"), "--out"),
     workers: int | None = typer.Option(None, "--workers", min=1),
+    backend: str = typer.Option("local", "--backend", help=BACKEND_HELP),
+    address: str | None = typer.Option(None, "--address", help=ADDRESS_HELP),
 ) -> None:
     """Run the thesis scenarios and print the thesis's number, ours, and the verdict."""
+    from animat.backends import BackendError
     from animat.reproduce import reproduce_table
 
-    code = reproduce_table(scenarios_dir, chapter, quick, out, workers)
+    engine = _backend(backend, address, workers)
+    try:
+        code = reproduce_table(scenarios_dir, chapter, quick, out, workers, backend=engine)
+    except BackendError as exc:
+        _stop(str(exc))
+    finally:
+        engine.close()
     raise typer.Exit(code)
 
 
