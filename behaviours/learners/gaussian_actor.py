@@ -167,7 +167,10 @@ class GaussianActor(Module):
         if p.sigma.learn:
             np.multiply(self.trace_sigma, (self._rate(self._lr_sigma, ctx) * err)[:, None, None], out=self._dw)
             self.s += self._dw
-            np.clip(self.s, p.sigma.min, p.sigma.max, out=self.s, where=live[:, None, None])
+            if live.all():  # a plain clip: where= costs several times more
+                np.clip(self.s, p.sigma.min, p.sigma.max, out=self.s)
+            else:
+                np.clip(self.s, p.sigma.min, p.sigma.max, out=self.s, where=live[:, None, None])
 
     def step(self, x, ctx):
         phi, p, out, active = x["features"], self.params, self.out, ctx.active

@@ -116,7 +116,7 @@ class TDCritic(Module):
             self._v[:] = self.params.baseline
         else:
             np.einsum("bi,bi->b", self.w, phi, out=self._v)
-        if done is not None:
+        if done is not None and done.any():
             np.copyto(self._v, 0.0, where=done)
         return self._v
 
