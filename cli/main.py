@@ -216,8 +216,23 @@ def replay(
     if cell is not None and cell >= max(len(scenario.cells), 1):
         typer.echo(f"--cell: {cell} is not a cell (the run has {len(scenario.cells) or 'no'} sweep cells)", err=True)
         raise typer.Exit(2)
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+    bar = Progress(TextColumn(f"{out.name}"), BarColumn(), MofNCompleteColumn(), TextColumn("frames  ETA"),
+                   TimeRemainingColumn(), console=Console(stderr=True), transient=True)
+    task = None
+
+    def advance(frame: int, frames: int) -> None:
+        nonlocal task
+        if task is None:
+            task = bar.add_task("replay", total=frames)
+        bar.update(task, completed=frame + 1)
+
     try:
-        frames = render(scenario, probes, out, trial - 1, run=run, phase=phase, cell=cell, fps=fps, every=every)
+        with bar:
+            frames = render(scenario, probes, out, trial - 1, run=run, phase=phase, cell=cell, fps=fps, every=every,
+                            progress=advance)
     except ValueError as exc:
         typer.echo(str(exc), err=True)
         raise typer.Exit(2) from None

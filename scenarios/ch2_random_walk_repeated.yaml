@@ -40,7 +40,8 @@ expect:
   - {metric: rms_error, rule: "mean in [0.15, 0.26]", where: {agent.modules.critic.lam: 1.0},
      thesis: "λ = 1: 0.25 published, 0.16–0.17 in replications"}
 figures:
-  - {kind: sweep, metric: rms_error, x: agent.modules.critic.lam, file: error-vs-lambda.png,
+  - {kind: sweep, metric: rms_error, x: agent.modules.critic.lam, file: error-vs-lambda.png, xlabel: "λ",
+     ylabel: "RMS error",
      title: "Repeated presentation: RMS error vs λ (Sutton 1988 fig. 3)"}
 quick:
   runs: 20

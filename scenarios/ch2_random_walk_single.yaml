@@ -41,9 +41,9 @@ expect:
      best_over: [agent.modules.critic.lr], thesis: "about 0.17–0.18 at λ = 1 with its best α (replications)"}
 figures:
   - {kind: sweep, metric: rms_error, x: agent.modules.critic.lr, series: agent.modules.critic.lam,
-     file: error-vs-alpha.png, ylim: [0.0, 0.8],
+     file: error-vs-alpha.png, ylim: [0.0, 0.8], xlabel: "α (learning rate)", series_label: "λ", ylabel: "RMS error",
      title: "Single presentation: RMS error vs α per λ (Sutton 1988 fig. 4)"}
   - {kind: sweep, metric: rms_error, x: agent.modules.critic.lam, best_over: [agent.modules.critic.lr],
-     file: best-error-vs-lambda.png, title: "Single presentation: error at the best α vs λ (Sutton 1988 fig. 5)"}
+     file: best-error-vs-lambda.png, xlabel: "λ", ylabel: "RMS error at the best α", title: "Single presentation: error at the best α vs λ (Sutton 1988 fig. 5)"}
 quick:
   runs: 30

@@ -45,6 +45,18 @@ def test_fast_scenario_learns_and_beats_the_reflex_and_random_steering(fast_run)
     assert m["speed"]["mean"] > 0.0 and m["distance"]["mean"] > 1.0
 
 
+def test_replay_reports_its_progress_frame_by_frame(fast_run, tmp_path):
+    from animat.plots.arena import replay
+    from animat.runs import load_npz, resume_source
+
+    run_dir, _ = fast_run
+    scenario = load_scenario_text(resume_source(run_dir)["text"], str(FAST))
+    calls = []
+    frames = replay(scenario, load_npz(run_dir / "probes.npz"), tmp_path / "t.gif", 49, every=30,
+                    progress=lambda i, n: calls.append((i, n)))
+    assert frames == 11 and calls == [(i, 11) for i in range(11)]
+
+
 def test_fast_scenario_draws_its_figures_and_replays_a_trial(fast_run, tmp_path):
     run_dir, outcome = fast_run
     figs = set(outcome.summary["figures"])
@@ -57,6 +69,9 @@ def test_fast_scenario_draws_its_figures_and_replays_a_trial(fast_run, tmp_path)
     res = runner.invoke(app, ["replay", str(run_dir), "--trial", "2", "-o", str(gif)])
     assert res.exit_code == 2
     assert "trial 2 of run 0 (phase the first) has no recorded world.pose" in res.output
+    assert "trials of run 0 (phase the first) with a recorded world.pose: 1, 50 (--trial is 1-based)" in res.output
+    res = runner.invoke(app, ["replay", str(run_dir), "--run", "1", "-o", str(gif)])
+    assert res.exit_code == 2 and "no trial of run 1 (phase the first) has one; runs recorded: 0" in res.output
     res = runner.invoke(app, ["replay", str(run_dir), "--phase", "tset", "-o", str(gif)])
     assert res.exit_code == 2 and "--phase: unknown phase 'tset' (phases: train, test)" in res.output
 

@@ -215,8 +215,9 @@ class FigureSpec(Strict):
     log: bool = Field(False, description="learning_curve, metric_series: a logarithmic y axis")
     metrics: list[str] = Field(default_factory=list, description="metric_series: scalar metrics read as one curve")
     xs: list[float] = Field(default_factory=list, description="metric_series: the x of each metric")
-    xlabel: str = Field("", description="metric_series: the x axis label")
-    ylabel: str = Field("", description="metric_series: the y axis label")
+    xlabel: str = Field("", description="metric_series, sweep, learning_curve: the x axis label (e.g. α for lr)")
+    ylabel: str = Field("", description="metric_series, sweep, learning_curve: the y axis label")
+    series_label: str = Field("", description="sweep: the legend's name of the series param (e.g. λ for lam)")
     shade: Literal["sigmoid", "signed"] = Field(
         "sigmoid", description="receptive_fields: colour each unit by σ(w) (a logistic output), or by w/max|w| "
         "(weights of any scale, e.g. an ASE's), labelled with w")

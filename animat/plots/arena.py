@@ -127,10 +127,23 @@ def trajectories(scenario, probes: dict, f, path: Path) -> None:
     _save(fig, path)
 
 
+def recorded_trials(probes: dict, key: str, run: int, phase: int) -> list[int]:
+    """The trials (0-based) of ``run`` in ``phase`` with a recorded ``key``."""
+    rows = _pose_rows(probes, key, run, phase)
+    return [] if rows is None else [int(t) for t in np.unique(rows["trial"])]
+
+
+def _listing(trials: list[int], most: int = 12) -> str:
+    shown = [str(t + 1) for t in trials[:most]]
+    return ", ".join(shown) + (f", … ({len(trials)} in all)" if len(trials) > most else "")
+
+
 def replay(scenario, probes: dict, out: Path, trial: int, run: int = 0, phase: str | None = None,
-           cell: int | None = None, pose: str = "world.pose", fps: int = 20, every: int = 1) -> int:
+           cell: int | None = None, pose: str = "world.pose", fps: int = 20, every: int = 1,
+           progress=None) -> int:
     """Render one recorded trial as an animation (GIF by Pillow, or MP4 by ffmpeg, from the suffix of
-    ``out``), headless. Returns the number of frames."""
+    ``out``), headless. Returns the number of frames. ``progress(frame, frames)`` is called as each
+    frame is written."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -145,8 +158,16 @@ def replay(scenario, probes: dict, out: Path, trial: int, run: int = 0, phase: s
     sc = scenario.cell(scenario.cells[cell]) if scenario.cells else scenario
     poses = trial_poses(probes, prefix + pose, run, ph, trial)
     if not len(poses):
-        raise ValueError(f"trial {trial + 1} of run {run} (phase {phase or 'the first'}) has no recorded {pose}: "
-                         f"record it with `record: [{{port: {pose}, every: tick}}]`")
+        seen = recorded_trials(probes, prefix + pose, run, ph)
+        where = f"run {run} (phase {phase or 'the first'})"
+        if seen:
+            hint = f"trials of {where} with a recorded {pose}: {_listing(seen)} (--trial is 1-based)"
+        else:
+            runs = sorted({int(r) for r in probes.get(f"{prefix}{pose}/run", [])})
+            hint = (f"no trial of {where} has one" + (f"; runs recorded: {', '.join(map(str, runs))}" if runs else "")
+                    + f"; record it with `record: [{{port: {pose}, every: tick}}]`")
+        raise ValueError(f"trial {trial + 1} of run {run} (phase {phase or 'the first'}) has no recorded {pose}; "
+                         + hint)
     params, obstacles = trial_obstacles(sc, run, ph, trial)
     poses = poses[::every]
     fig, ax = plt.subplots(figsize=(5, 5))
@@ -170,6 +191,6 @@ def replay(scenario, probes: dict, out: Path, trial: int, run: int = 0, phase: s
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     writer = animation.FFMpegWriter(fps=fps) if out.suffix.lower() == ".mp4" else animation.PillowWriter(fps=fps)
-    anim.save(str(out), writer=writer)
+    anim.save(str(out), writer=writer, progress_callback=progress)
     plt.close(fig)
     return len(poses)

@@ -26,6 +26,16 @@ def cell_label(params: dict, sweep: dict) -> str:
     return ", ".join(out)
 
 
+def series_colours(n: int) -> list:
+    """``n`` colours that stay distinct: matplotlib's ten qualitative ones up to 10 series, beyond that
+    evenly spaced samples of viridis (ordered like the swept values, and never repeated)."""
+    import matplotlib
+
+    if n <= 10:
+        return [matplotlib.colormaps["tab10"](i) for i in range(n)]
+    return [matplotlib.colormaps["viridis"](x) for x in np.linspace(0.0, 0.95, n)]
+
+
 def _save(fig, path: Path) -> None:
     from ..runs import atomic_write
 
@@ -44,7 +54,8 @@ def learning_curve(scenario, merged: dict, f, path: Path) -> None:
     column = {c.name: c for c in scenario.metric_columns()}[f.metric]
     phases = [p.name for p in scenario.spec.schedule.phases] or ["main"]
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
-    for c, t in sorted(merged.items()):
+    colours = series_colours(len(merged))
+    for k, (c, t) in enumerate(sorted(merged.items())):
         keep = np.ones(len(t["run"]), bool)
         if column.spec.phase:
             keep &= t["phase"] == phases.index(column.spec.phase)
@@ -58,10 +69,10 @@ def learning_curve(scenario, merged: dict, f, path: Path) -> None:
             mean, sd = np.nanmean(grid, axis=0), np.nanstd(grid, axis=0)
         x = np.arange(1, len(mean) + 1)
         label = cell_label(scenario.cells[c], scenario.spec.sweep) if scenario.cells else None
-        ax.plot(x, mean, label=label)
-        ax.fill_between(x, mean - sd, mean + sd, alpha=0.2)
-    ax.set_xlabel("trial")
-    ax.set_ylabel(f.metric)
+        ax.plot(x, mean, label=label, color=colours[k])
+        ax.fill_between(x, mean - sd, mean + sd, alpha=0.2, color=colours[k])
+    ax.set_xlabel(f.xlabel or "trial")
+    ax.set_ylabel(f.ylabel or f.metric)
     ax.set_title(f.title or f"{scenario.name}: {f.metric} (mean ± sd over {scenario.spec.runs} runs)")
     if scenario.cells and len(merged) <= 12:
         ax.legend(fontsize=7)
@@ -79,7 +90,8 @@ def sweep_curve(scenario, summary: dict, f, path: Path) -> None:
     cells = summary["cells"]
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
     series_vals = sorted({c["params"][f.series] for c in cells}) if f.series else [None]
-    for s in series_vals:
+    colours = series_colours(len(series_vals))
+    for k, s in enumerate(series_vals):
         xs, ys, es = [], [], []
         for x in sorted({c["params"][f.x] for c in cells}):
             group = [c for c in cells if c["params"][f.x] == x and (s is None or c["params"][f.series] == s)]
@@ -92,11 +104,11 @@ def sweep_curve(scenario, summary: dict, f, path: Path) -> None:
             xs.append(x)
             ys.append(m["mean"])
             es.append((m["ci95"][1] - m["ci95"][0]) / 2)
-        label = f"{f.series.split('.')[-1]}={s}" if f.series else None
-        ax.errorbar(xs, ys, yerr=es, marker="o", capsize=3, label=label)
-    ax.set_xlabel(f.x.split(".")[-1])
+        label = f"{f.series_label or f.series.split('.')[-1]}={s}" if f.series else None
+        ax.errorbar(xs, ys, yerr=es, marker="o", capsize=3, label=label, color=colours[k])
+    ax.set_xlabel(f.xlabel or f.x.split(".")[-1])
     best = f" (best over {', '.join(a.split('.')[-1] for a in f.best_over)})" if f.best_over else ""
-    ax.set_ylabel(f.metric + best)
+    ax.set_ylabel(f.ylabel or f.metric + best)
     ax.set_title(f.title or f"{scenario.name}: {f.metric} vs {f.x.split('.')[-1]}")
     if f.series:
         ax.legend(fontsize=7)
