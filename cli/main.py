@@ -307,13 +307,25 @@ def describe(type_name: str = typer.Argument(..., metavar="TYPE")) -> None:
     typer.echo(f"{type_name} — {(cls.__doc__ or '').strip().splitlines()[0] if cls.__doc__ else ''}")
     typer.echo("params:")
     for name, f in cls.Params.model_fields.items():
-        default = "required" if f.is_required() else f"default {f.get_default(call_default_factory=True)!r}"
+        default = "required" if f.is_required() else f"default {yaml_value(f.get_default(call_default_factory=True))}"
         typer.echo(f"  {name:<16} {default:<22} {f.description or ''}")
     for title, ports in (("inputs" if type_name in MODULES else "commands", cls.inputs), ("outputs", cls.outputs)):
         typer.echo(f"{title}:")
         for name, p in ports.items():
             opt = " (optional)" if getattr(p, "optional", False) else ""
             typer.echo(f"  {name:<16} shape {tuple(p.shape)!s:<10} {p.doc}{opt}")
+
+
+def yaml_value(v) -> str:
+    """A param's default as it would be written in a scenario file (YAML flow: ``{cart: 0.0, pole: 0.0}``,
+    ``true``, ``null``, ``sigmoid``), not as a Python repr."""
+    import yaml
+    from pydantic import BaseModel
+
+    if isinstance(v, BaseModel):
+        v = v.model_dump(mode="json", exclude_none=True)
+    text = yaml.safe_dump(v, default_flow_style=True, allow_unicode=True, width=10_000, sort_keys=False).strip()
+    return text.removesuffix("\n...").removesuffix("...").strip()
 
 
 @app.command()

@@ -210,3 +210,12 @@ def test_modules_never_cut_a_word():
             assert text == full
     assert _summary_line("alpha beta gamma delta epsilon zeta eta theta iota kappa lambda mu", 30) == \
         "alpha beta gamma delta …"
+
+
+def test_describe_prints_defaults_as_yaml():
+    res = runner.invoke(app, ["describe", "cartpole"])
+    assert res.exit_code == 0
+    assert "default {cart: 0.0, pole: 0.0}" in res.output and "default {mode: rest, scale: 0.05}" in res.output
+    assert "Friction(" not in res.output and "'rest'" not in res.output
+    gbf = runner.invoke(app, ["describe", "gbf"]).output
+    assert "default {centre: 0.5, spread: 0.01, width: 0.1}" in gbf and "GBFInit(" not in gbf
