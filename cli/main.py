@@ -231,8 +231,23 @@ def replay(
     if cell is not None and cell >= max(len(scenario.cells), 1):
         typer.echo(f"--cell: {cell} is not a cell (the run has {len(scenario.cells) or 'no'} sweep cells)", err=True)
         raise typer.Exit(2)
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+    bar = Progress(TextColumn(f"{out.name}"), BarColumn(), MofNCompleteColumn(), TextColumn("frames  ETA"),
+                   TimeRemainingColumn(), console=Console(stderr=True), transient=True)
+    task = None
+
+    def advance(frame: int, frames: int) -> None:
+        nonlocal task
+        if task is None:
+            task = bar.add_task("replay", total=frames)
+        bar.update(task, completed=frame + 1)
+
     try:
-        frames = render(scenario, probes, out, trial - 1, run=run, phase=phase, cell=cell, fps=fps, every=every)
+        with bar:
+            frames = render(scenario, probes, out, trial - 1, run=run, phase=phase, cell=cell, fps=fps, every=every,
+                            progress=advance)
     except ValueError as exc:
         typer.echo(str(exc), err=True)
         raise typer.Exit(2) from None
@@ -312,13 +327,25 @@ def describe(type_name: str = typer.Argument(..., metavar="TYPE")) -> None:
     typer.echo(f"{type_name} — {(cls.__doc__ or '').strip().splitlines()[0] if cls.__doc__ else ''}")
     typer.echo("params:")
     for name, f in cls.Params.model_fields.items():
-        default = "required" if f.is_required() else f"default {f.get_default(call_default_factory=True)!r}"
+        default = "required" if f.is_required() else f"default {yaml_value(f.get_default(call_default_factory=True))}"
         typer.echo(f"  {name:<16} {default:<22} {f.description or ''}")
     for title, ports in (("inputs" if type_name in MODULES else "commands", cls.inputs), ("outputs", cls.outputs)):
         typer.echo(f"{title}:")
         for name, p in ports.items():
             opt = " (optional)" if getattr(p, "optional", False) else ""
             typer.echo(f"  {name:<16} shape {tuple(p.shape)!s:<10} {p.doc}{opt}")
+
+
+def yaml_value(v) -> str:
+    """A param's default as it would be written in a scenario file (YAML flow: ``{cart: 0.0, pole: 0.0}``,
+    ``true``, ``null``, ``sigmoid``), not as a Python repr."""
+    import yaml
+    from pydantic import BaseModel
+
+    if isinstance(v, BaseModel):
+        v = v.model_dump(mode="json", exclude_none=True)
+    text = yaml.safe_dump(v, default_flow_style=True, allow_unicode=True, width=10_000, sort_keys=False).strip()
+    return text.removesuffix("\n...").removesuffix("...").strip()
 
 
 @app.command()
