@@ -13,7 +13,7 @@ from pathlib import Path
 
 import typer
 
-from animat.cli import explain, fuzzy
+from animat.cli import explain, fuzzy, tune
 from animat.cli.common import fail, load, open_run_dir, stop
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
@@ -21,6 +21,7 @@ app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=N
 
 app.add_typer(fuzzy.app, name="fuzzy")  # animat fuzzy check | plot | extract (cli/fuzzy.py)
 app.command()(explain.explain)  # animat explain FILE [--run DIR --trial K --tick T] (cli/explain.py)
+app.command(name="tune")(tune.tune)  # animat tune FILE [--variants A B ...] (cli/tune.py)
 
 SET_HELP = "Override a value: path.to.key=value (repeatable)."
 BACKEND_HELP = "Where jobs run: local (processes on this machine) or ray (docs/scaling.md)."
