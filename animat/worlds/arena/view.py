@@ -1,0 +1,78 @@
+"""The read-only view of the arena that sensors are handed at build (``ctx.world``)."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .params import ArenaParams
+from .physics import ROBOT_FILTER
+
+if TYPE_CHECKING:
+    from .world import Arena
+
+
+class ArenaView:
+    """What sensors may see of the arena: read-only arrays and queries, no way to change it.
+
+    ``pose`` (B, 3), ``collision`` (B,), ``contact`` (B, 2), ``contact_bearing`` (B,) are read-only views of the
+    world's outputs (current after every tick); ``goals`` (G, 2) and ``goal_radius`` (G,),
+    ``landmarks`` (L, 2) with ``landmark_ids`` (L,); ``robot_radius``; ``size``; ``dt``.
+    """
+
+    def __init__(self, arena: Arena):
+        self._arena = arena
+        self.pose = _readonly(arena.out["pose"])
+        self.collision = _readonly(arena.out["collision"])
+        self.contact = _readonly(arena.out["contact"])
+        self.contact_bearing = _readonly(arena.out["contact_bearing"])
+        self.batch = arena.batch
+
+    @property
+    def params(self) -> ArenaParams:
+        return self._arena.params
+
+    @property
+    def robot_radius(self) -> float:
+        return self._arena.params.robot.radius
+
+    @property
+    def size(self) -> tuple[float, float]:
+        return tuple(self._arena.params.size)
+
+    @property
+    def dt(self) -> float:
+        return self._arena.params.dt
+
+    @property
+    def goals(self) -> np.ndarray:
+        return self._arena.goal_xy
+
+    @property
+    def goal_radius(self) -> np.ndarray:
+        return self._arena.goal_r
+
+    @property
+    def landmarks(self) -> np.ndarray:
+        return self._arena.landmark_xy
+
+    @property
+    def landmark_ids(self) -> np.ndarray:
+        return self._arena.landmark_ids
+
+    def raycast(self, row: int, x0: float, y0: float, x1: float, y1: float) -> float:
+        """The fraction in [0, 1] of the segment (x0, y0)→(x1, y1) before the first shape that is
+        not the robot (``segment_query_first`` with a filter that skips the robot); 1.0 on a miss."""
+        hit = self._arena.rows[row].space.segment_query_first((x0, y0), (x1, y1), 0.0, ROBOT_FILTER)
+        return 1.0 if hit is None else hit.alpha
+
+    def obstacles(self, row: int) -> list:
+        """The obstacle specs (fixed and random) of ``row``'s current trial."""
+        return list(self._arena.rows[row].obstacles)
+
+
+def _readonly(a: np.ndarray) -> np.ndarray:
+    v = a.view()
+    v.flags.writeable = False
+    return v
