@@ -198,7 +198,8 @@ def per_run(table: dict[str, np.ndarray], scenario, runs: int) -> dict[str, np.n
     spec = scenario.spec
     phases = [p.name for p in spec.schedule.phases] or ["main"]
     reduce = {"mean": np.mean, "last": lambda a: a[-1], "first": lambda a: a[0], "sum": np.sum,
-              "min": np.min, "max": np.max}
+              "min": np.min, "max": np.max, "median": np.median, "nanmean": _nan(np.mean),
+              "nanmedian": _nan(np.median), "nanmax": _nan(np.max)}
     out = {}
     for c in scenario.metric_columns():
         m, how = c.spec, default_summary(c.spec)
@@ -220,6 +221,15 @@ def per_run(table: dict[str, np.ndarray], scenario, runs: int) -> dict[str, np.n
                 vals[r] = reduce[how](v)
         out[c.name] = vals
     return out
+
+
+def _nan(reduce):
+    """``reduce`` over the values that are not NaN (NaN when none is): e.g. an error defined only where a
+    way-finder located its goal."""
+    def over_finite(a: np.ndarray) -> float:
+        ok = a[~np.isnan(a)]
+        return float(reduce(ok)) if len(ok) else float("nan")
+    return over_finite
 
 
 def _until(values: np.ndarray, steps: np.ndarray, criterion: float, how: str) -> float:

@@ -76,7 +76,8 @@ class ScheduleSpec(Strict):
 
 
 BUILTIN_METRICS = ("trial_steps", "trial_return", "trials")
-Summary = Literal["mean", "last", "first", "sum", "min", "max", "count", "trials_to", "steps_to"]
+Summary = Literal["mean", "last", "first", "sum", "min", "max", "count", "trials_to", "steps_to",
+                  "median", "nanmean", "nanmedian", "nanmax"]  # nan…: over the trials whose value is not NaN
 
 
 class MetricSpec(Strict):

@@ -78,6 +78,8 @@ def random_layout(p: ArenaParams, rng: np.random.Generator) -> list:
             y = float(rng.uniform(g, H - g)) if H > 2 * g else H / 2
             if any(math.hypot(x - a, y - b) < r + c + lay.clearance for a, b, c in placed):
                 continue
+            if any(math.hypot(x - g.at[0], y - g.at[1]) < r + lay.clearance + g.radius for g in p.goals):
+                continue  # a goal place stays free (arenas without goals draw exactly as before)
             if region is not None:
                 (x0, y0), (x1, y1) = region
                 dx, dy = max(x0 - x, 0.0, x - x1), max(y0 - y, 0.0, y - y1)
@@ -102,3 +104,37 @@ def _start_region(p: ArenaParams):
         return (min(x0, x1), min(y0, y1)), (max(x0, x1), max(y0, y1))
     return None
 
+
+
+def random_landmarks(p: ArenaParams, obstacles: list, rng: np.random.Generator,
+                     count: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """(positions (N, 2), kinds (N,)) of ``p.layout.landmarks.count`` point landmarks, sampled uniformly by
+    rejection ``clearance`` from every obstacle's bounding circle and from the walls, and ``spacing`` from
+    each other (fixed landmarks included). Kinds are drawn from ``kinds`` values, or are the ids."""
+    spec = p.layout.landmarks
+    W, H = p.size
+    c = spec.clearance
+    if W <= 2 * c or H <= 2 * c:
+        raise ValueError(f"layout.landmarks.clearance {c:g} leaves no room in an arena of {W:g} × {H:g} m")
+    placed = [_bounding(ob) for ob in obstacles]
+    points = [tuple(m.at) for m in p.landmarks]
+    first = len(points)
+    count = spec.count if count is None else count
+    for k in range(count):
+        for _ in range(spec.tries):
+            x, y = float(rng.uniform(c, W - c)), float(rng.uniform(c, H - c))
+            if any(math.hypot(x - a, y - b) < r + c for a, b, r in placed):
+                continue
+            if spec.spacing > 0.0 and any(math.hypot(x - a, y - b) < spec.spacing for a, b in points):
+                continue
+            points.append((x, y))
+            break
+        else:
+            raise ValueError(f"layout.landmarks: no free place for landmark {k + 1} of {count} after "
+                             f"{spec.tries} tries (too many obstacles, or clearance/spacing too large)")
+    xy = np.array(points[first:], dtype=np.float64).reshape(-1, 2)
+    if spec.kinds is None:
+        kinds = np.full(len(xy), -1, np.int64)  # the arena fills in the ids
+    else:
+        kinds = rng.integers(spec.kinds, size=len(xy)).astype(np.int64)
+    return xy, kinds

@@ -9,9 +9,13 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 from ...module import Params
 
 Vec2 = Annotated[list[float], Field(min_length=2, max_length=2)]
+Side = Annotated[float, Field(gt=0.0)]
+Size2 = Annotated[list[Side], Field(min_length=2, max_length=2)]
+
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    # geometry must be finite: a NaN or an infinity would only fail inside pymunk, at run time
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
 
 class SegmentObstacle(_Strict):
@@ -24,7 +28,7 @@ class SegmentObstacle(_Strict):
 class BoxObstacle(_Strict):
     shape: Literal["box"]
     at: Vec2 = Field(description="centre (m)")
-    size: Vec2 = Field(description="[width, height] (m)")
+    size: Size2 = Field(description="[width, height] (m)")
     angle: float = Field(0.0, description="rotation (degrees, anticlockwise)")
 
 
@@ -46,9 +50,11 @@ Obstacle = Annotated[SegmentObstacle | BoxObstacle | CircleObstacle | PolygonObs
 
 
 class Landmark(_Strict):
-    id: int = Field(description="the identity a sensor reports")
+    id: int = Field(ge=0, description="the identity a sensor reports")
     name: str = Field("", description="a label for figures")
     at: Vec2 = Field(description="position (m)")
+    kind: int | None = Field(None, ge=0, description="what it looks like: landmarks of one kind look alike to a "
+                             "landmark_sensor with report: kind (default: its id, so none look alike)")
 
 
 class Goal(_Strict):
@@ -100,8 +106,21 @@ class RandomLayout(_Strict):
     tries: int = Field(200, ge=1, description="rejection tries per obstacle before it is left out")
 
 
+class RandomLandmarks(_Strict):
+    count: int = Field(10, ge=0, le=100_000, description="landmarks to place (besides the fixed ones)")
+    clearance: float = Field(0.3, ge=0.0, description="gap kept to every obstacle and to the walls (m)")
+    spacing: float = Field(0.0, ge=0.0, description="least distance between two landmarks (m)")
+    kinds: int | None = Field(None, ge=1, description="draw each one's kind from this many, so that some look "
+                              "alike; null: each is its own kind (its id)")
+    moved: int = Field(0, ge=0, description="the first N random landmarks are drawn again, from another stream: "
+                       "a phase that sets it sees those landmarks moved")
+    tries: int = Field(1000, ge=1, description="rejection tries per landmark before it is an error")
+
+
 class Layout(_Strict):
     random: RandomLayout = Field(default_factory=RandomLayout, description="obstacles sampled per layout")
+    landmarks: RandomLandmarks | None = Field(None, description="point landmarks sampled per layout, after the "
+                                              "obstacles and clear of them")
     seed: int = Field(0, ge=0, description="layout stream: a phase that sets another seed sees unseen layouts")
     per: Literal["run", "trial"] = Field("run", description="one layout per run, or a fresh one every trial")
 
@@ -115,7 +134,9 @@ class ArenaRewards(_Strict):
 
 
 class ArenaParams(Params):
-    size: Vec2 = Field([10.0, 10.0], description="[width, height] of the arena (m); the origin is a corner")
+    model_config = ConfigDict(extra="forbid", validate_default=True, allow_inf_nan=False)
+
+    size: Size2 = Field([10.0, 10.0], description="[width, height] of the arena (m); the origin is a corner")
     walls: bool = Field(True, description="border walls around the arena")
     wall_radius: float = Field(0.05, ge=0.0, description="half the thickness of a border wall (m)")
     obstacles: list[Obstacle] = Field(default_factory=list, description="fixed static obstacles")
@@ -132,4 +153,17 @@ class ArenaParams(Params):
     rewards: ArenaRewards = Field(default_factory=ArenaRewards, description="the reward terms' coefficients")
     min_distance: float = Field(0.5, gt=0.0, description="collisions_per_m divides by at least this (m)")
     limit: int | None = Field(None, ge=1, description="transitions per trial before truncation")
+
+    @model_validator(mode="after")
+    def _fits(self) -> ArenaParams:
+        """The robot must fit between the walls (a smaller arena only failed at run time, drawing a start)."""
+        wall = self.wall_radius if self.walls else 0.0
+        need = 2.0 * (self.robot.radius + wall)
+        if min(self.size) <= need:
+            raise ValueError(f"size {list(self.size)}: the arena is too small for the robot: each side must exceed "
+                             f"2 × (robot.radius {self.robot.radius:g} + wall_radius {wall:g}) = {need:g} m")
+        ids = [m.id for m in self.landmarks]
+        if len(set(ids)) != len(ids):
+            raise ValueError(f"landmarks: ids must be distinct (got {ids})")
+        return self
 

@@ -18,7 +18,8 @@ class ArenaView:
 
     ``pose`` (B, 3), ``collision`` (B,), ``contact`` (B, 2), ``contact_bearing`` (B,) are read-only views of the
     world's outputs (current after every tick); ``goals`` (G, 2) and ``goal_radius`` (G,),
-    ``landmarks`` (L, 2) with ``landmark_ids`` (L,); ``robot_radius``; ``size``; ``dt``.
+    ``landmarks`` (B, L, 2) with ``landmark_ids`` (L,) and ``landmark_kinds`` (B, L); ``robot_radius``; ``size``;
+    ``dt``.
     """
 
     def __init__(self, arena: Arena):
@@ -55,11 +56,18 @@ class ArenaView:
 
     @property
     def landmarks(self) -> np.ndarray:
-        return self._arena.landmark_xy
+        """(B, L, 2): every landmark's position in each row's current layout (fixed ones first)."""
+        return _readonly(self._arena.landmark_xy)
 
     @property
     def landmark_ids(self) -> np.ndarray:
+        """(L,): the identity of each landmark (the same in every row)."""
         return self._arena.landmark_ids
+
+    @property
+    def landmark_kinds(self) -> np.ndarray:
+        """(B, L): what each landmark looks like (its id unless the layout gives it a kind)."""
+        return _readonly(self._arena.landmark_kind)
 
     def raycast(self, row: int, x0: float, y0: float, x1: float, y1: float) -> float:
         """The fraction in [0, 1] of the segment (x0, y0)→(x1, y1) before the first shape that is

@@ -12,7 +12,7 @@ import pymunk
 from ...module import In, Out, world
 from ...seeds import generator
 from ..base import World
-from .layouts import _start_region, obstacle_shapes, random_layout
+from .layouts import _start_region, obstacle_shapes, random_landmarks, random_layout
 from .params import ArenaParams
 from .physics import OBSTACLE, ROBOT, ROBOT_FILTER, _on_contact, _Row
 from .view import ArenaView
@@ -50,6 +50,9 @@ class Arena(World):
         "return_speed": Out((), np.float64, "the trial's sum of reward_speed"),
         "return_turn": Out((), np.float64, "the trial's sum of reward_turn"),
         "return_goal": Out((), np.float64, "the trial's sum of reward_goal"),
+        "place": Out((), np.int64, "index of the goal place the robot's centre is in (−1: none)"),
+        "goal_ego": Out(("goals", 2), np.float64, "each goal place's centre in the robot's frame "
+                        "[ahead, left] (m): the truth a way-finder's estimate is scored against"),
     }
     events: ClassVar = ("collision", "goal")
     state: ClassVar = ("s", "t", "trials", "progress")
@@ -73,14 +76,27 @@ class Arena(World):
         self._layouts: dict[tuple[int, int], list] = {}
         self._view: ArenaView | None = None
 
+    def dims(self, in_shapes) -> dict[str, int]:
+        return {"goals": len(self.params.goals)}
+
     def derive(self) -> None:
         p = self.params
         self.goal_xy = np.array([g.at for g in p.goals], dtype=np.float64).reshape(-1, 2)
         self.goal_r = np.array([g.radius for g in p.goals], dtype=np.float64)
         self.goal_ends = np.array([g.ends for g in p.goals], dtype=bool)
-        self.landmark_xy = np.array([m.at for m in p.landmarks], dtype=np.float64).reshape(-1, 2)
-        self.landmark_ids = np.array([m.id for m in p.landmarks], dtype=np.int64)
-        for a in (self.goal_xy, self.goal_r, self.landmark_xy, self.landmark_ids):
+        fixed_ids = [m.id for m in p.landmarks]
+        n_random = p.layout.landmarks.count if p.layout is not None and p.layout.landmarks is not None else 0
+        first = max(fixed_ids) + 1 if fixed_ids else 0  # random landmarks are numbered after the fixed ones
+        self.landmark_ids = np.array(fixed_ids + list(range(first, first + n_random)), dtype=np.int64)
+        self._fixed_xy = np.array([m.at for m in p.landmarks], dtype=np.float64).reshape(-1, 2)
+        self._fixed_kind = np.array([m.id if m.kind is None else m.kind for m in p.landmarks], dtype=np.int64)
+        L = len(self.landmark_ids)
+        self.landmark_xy = np.zeros((self.batch, L, 2))  # per row: random landmarks differ by run
+        self.landmark_kind = np.zeros((self.batch, L), np.int64)
+        self.landmark_xy[:, : len(self._fixed_xy)] = self._fixed_xy
+        self.landmark_kind[:, : len(self._fixed_xy)] = self._fixed_kind
+        self._landmarks: dict[tuple[int, int], tuple[np.ndarray, np.ndarray]] = {}
+        for a in (self.goal_xy, self.goal_r, self.landmark_ids):
             a.flags.writeable = False
         G = len(self.goal_xy)  # goal buffers (the count may change with a phase's params)
         self._gdx, self._gdy = np.zeros((self.batch, G)), np.zeros((self.batch, G))
@@ -113,6 +129,41 @@ class Arena(World):
                 for old in [q for q in self._layouts if q[0] == row and q != key]:
                     del self._layouts[old]
         return self._layouts[key]
+
+    def landmarks_of(self, row: int, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """(positions (N, 2), kinds (N,)) of the random landmarks of layout ``k`` of ``row``: drawn from
+        ``generator(seed, run, "arena-landmarks:<layout.seed>:<k>")`` clear of that layout's obstacles, the
+        first ``moved`` of them drawn again from ``"arena-landmarks-moved:<layout.seed>:<k>"``."""
+        p = self.params
+        spec = p.layout.landmarks
+        key = (row, 0 if p.layout.per == "run" else k)
+        if key not in self._landmarks:
+            obstacles = self.layout(row, k)
+            run = int(self.runs[row])
+            xy, kinds = random_landmarks(p, obstacles, generator(self.seed, run,
+                                                                 f"arena-landmarks:{p.layout.seed}:{key[1]}"))
+            if spec.moved:
+                n = min(spec.moved, len(xy))
+                alt, _ = random_landmarks(p, obstacles, generator(self.seed, run,
+                                                                  f"arena-landmarks-moved:{p.layout.seed}:{key[1]}"),
+                                          count=n)
+                xy[:n] = alt
+            first = len(self._fixed_xy)
+            kinds = np.where(kinds < 0, self.landmark_ids[first:], kinds)
+            if p.layout.per == "trial":
+                for old in [q for q in self._landmarks if q[0] == row and q != key]:
+                    del self._landmarks[old]
+            self._landmarks[key] = (xy, kinds)
+        return self._landmarks[key]
+
+    def _place_landmarks(self, row: int, k: int) -> None:
+        p = self.params
+        if p.layout is None or p.layout.landmarks is None:
+            return
+        xy, kinds = self.landmarks_of(row, k)
+        first = len(self._fixed_xy)
+        self.landmark_xy[row, first:] = xy
+        self.landmark_kind[row, first:] = kinds
 
     def _space(self, row: int, obstacles: list, pose: np.ndarray) -> None:
         p = self.params
@@ -188,6 +239,7 @@ class Arena(World):
             if p.start.pose is not None:
                 pose[:] = p.start.pose[0], p.start.pose[1], math.radians(p.start.pose[2])
             self._space(b, self.layout(b, int(self.trials[b])), pose)
+            self._place_landmarks(b, int(self.trials[b]))
             self._draw_start(b)
             body = self.rows[b].body
             self.s[b] = body.position.x, body.position.y, body.angle
@@ -200,12 +252,15 @@ class Arena(World):
                 v[mask] = False if v.dtype == np.bool_ else 0.0
         out["contact"][mask] = np.nan
         out["time_between"][mask] = 0.0
+        out["place"][mask] = -1
         self._publish_pose(mask)
 
     def load_state_dict(self, d: dict[str, np.ndarray]) -> None:
         super().load_state_dict(d)
         for b in range(self.batch):  # rebuild every space at the saved pose (the trial's layout)
             self._space(b, self.layout(b, int(self.trials[b]) - 1), self.s[b])
+            self._place_landmarks(b, int(self.trials[b]) - 1)
+        self._publish_pose(np.ones(self.batch, bool))
 
     def _publish_pose(self, mask: np.ndarray) -> None:
         pose, h = self.out["pose"], self._heading
@@ -214,6 +269,20 @@ class Arena(World):
         np.mod(h, 2 * math.pi, out=h)
         h -= math.pi
         np.copyto(pose[:, 2], h, where=mask)
+        if len(self.goal_xy):
+            self._publish_places(mask)
+
+    def _publish_places(self, mask: np.ndarray) -> None:
+        """``place`` and ``goal_ego`` of the rows of ``mask`` from their pose (only arenas with goals)."""
+        s, out = self.s, self.out
+        dx = self.goal_xy[None, :, 0] - s[:, 0:1]
+        dy = self.goal_xy[None, :, 1] - s[:, 1:2]
+        c, sn = np.cos(s[:, 2:3]), np.sin(s[:, 2:3])
+        ego = np.stack([c * dx + sn * dy, -sn * dx + c * dy], axis=2)
+        np.copyto(out["goal_ego"], ego, where=mask[:, None, None])
+        inside = np.hypot(dx, dy) <= self.goal_r[None, :]
+        place = np.where(inside.any(axis=1), np.argmax(inside, axis=1), -1)
+        np.copyto(out["place"], place, where=mask)
 
     def _command(self) -> None:
         """v, ω of every row from the drive command, after the limits."""

@@ -1,0 +1,312 @@
+"""``landmark_frames``: way-finding by local allocentric frames (thesis chapter 8; Prescott & Mayhew 1993).
+
+The model (FACTS as cited in ``docs/wayfinding.md``): with landmarks A, B, C and a
+target T seen from one viewpoint in homogeneous egocentric coordinates
+X_i = (x_i, y_i, 1), the target's coordinates in the frame ABC are
+
+    β = [X_A X_B X_C]⁻¹ X_T          (Σβ = 1: barycentric)
+
+and from any later viewpoint X′_T = [X′_A X′_B X′_C] β. This is exact, whatever
+the viewpoint, when A, B, C are distinct and not collinear.
+
+The network, per batch row (one robot's memory):
+
+- one **landmark unit** per identity, created the first time it is reported;
+- one unit per **goal place** (``places`` of them: the world's goal regions, by
+  index), learned while the robot stands on the place (``place`` input);
+- **β-units**, each linking three landmark units (a frame) to a target unit
+  (a landmark or a place) with the stored β.
+
+Learning is online, on every tick with ``learn`` (no batch step). Choices that
+the thesis text does not fix (chapters 7–8 are lost) are ours:
+
+- A β-unit is created when four landmarks are in view together: for each landmark
+  in view that has fewer than ``per_target`` β-units, one new unit per tick, in a
+  frame of three other landmarks in view — the nearest to the target ("groups of
+  three nearby cues", thesis ch. 1 summary): triples of the ``candidates`` nearest,
+  in order of their summed distance to the target, the first one not yet stored
+  for it that passes the shape test. A goal place is a target at the robot's own
+  position (0, 0) while the robot stands on it.
+- **Near-collinear frames are refused**: a frame's shape is
+  q = |det [X_A X_B X_C]| / s², twice its area over its longest side squared
+  (0.866 for an equilateral triangle, 0 for collinear points); a frame with
+  q < ``min_shape`` is never stored nor used.
+- An identity reported twice in one view (look-alike kinds, a misidentification)
+  is ambiguous and is ignored in that tick.
+- Memory is fixed capacity with ``alive`` masks: ``landmarks`` landmark units
+  (checked at build against the arena's identities, so it cannot overflow) and
+  ``per_target`` × (``landmarks`` + ``places``) β-units. It grows with
+  landmarks, never with the arena's area.
+
+Locating the target ``goal`` (every tick): the landmarks in view are known at
+chain length 0 (error factor ε = 1, one reading's noise); spreading activation
+then proceeds level by level: at level n every β-unit whose three frame
+landmarks are known and whose target is not gives an estimate
+X_T = Σ βᵢ Xᵢ with ε_T² = Σ βᵢ² (εᵢ² + 1) (the frame's errors propagated, plus
+one reading's error in each stored coordinate). A target reached by several
+β-units at the same level takes, by ``choose``:
+
+- ``smallest_beta``: the estimate of the unit with the smallest ‖β‖₂ (Prescott's
+  rule: less noise amplification); ties to the older unit;
+- ``random``: one of them, uniformly (the row's own stream);
+- ``weighted``: their average weighted by 1/ε² (ε combined as (Σ 1/ε²)^−½).
+
+The search stops when the goal is known, or after ``max_chain`` levels.
+
+Outputs for an arbiter: ``goal`` (the estimate [ahead, left], m), ``bearing`` and
+``distance``, ``located`` (it has an estimate), ``confidence`` = 1/(1 + ε) (0 when
+not located), ``chain`` (the chain length used) and the counts of units.
+"""
+
+from __future__ import annotations
+
+import math
+from itertools import combinations
+from typing import ClassVar, Literal
+
+import numpy as np
+from pydantic import Field
+
+from animat.module import In, Module, Out, Params, StepContext, module
+
+from .sensors import ARENA, arena_view
+
+
+class LandmarkFramesParams(Params):
+    landmarks: int | None = Field(None, ge=1, le=100_000, description="landmark units (capacity); default: the "
+                                  "arena's number of identities, so that it cannot be exceeded")
+    places: int = Field(1, ge=0, le=1000, description="goal-place units: the world's goal places 0 … places−1")
+    per_target: int = Field(12, ge=1, le=64, description="most β-units per target (landmark or place)")
+    candidates: int = Field(5, ge=3, le=12, description="frames are sought among this many landmarks nearest "
+                            "the target")
+    min_shape: float = Field(0.1, gt=0.0, le=0.866, description="refuse a frame whose shape |det|/s² is below "
+                             "this (collinear: 0, equilateral: 0.866)")
+    choose: Literal["smallest_beta", "random", "weighted"] = Field(
+        "smallest_beta", description="how estimates of one target at one chain length are combined")
+    goal: int = Field(0, ge=0, description="the place the outputs locate")
+    max_chain: int = Field(32, ge=1, description="most levels of spreading activation")
+
+
+def frame_shape(P: np.ndarray) -> float:
+    """q = |det [X_A X_B X_C]| / s² of three points ``P`` (3, 2): twice the area over the longest side squared."""
+    det = (P[1, 0] - P[0, 0]) * (P[2, 1] - P[0, 1]) - (P[2, 0] - P[0, 0]) * (P[1, 1] - P[0, 1])
+    s2 = max(float(np.sum((P[i] - P[j]) ** 2)) for i, j in ((0, 1), (1, 2), (0, 2)))
+    return abs(float(det)) / s2 if s2 > 0.0 else 0.0
+
+
+def beta_of(P: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """β = [X_A X_B X_C]⁻¹ X_T for frame points ``P`` (3, 2) and a target (2,), X = (x, y, 1)."""
+    M = np.ones((3, 3))
+    M[:2, :] = P.T
+    return np.linalg.solve(M, np.array([target[0], target[1], 1.0]))
+
+
+@module("landmark_frames")
+class LandmarkFrames(Module):
+    """A relational network of landmark units and β-units (thesis ch. 8; Prescott & Mayhew 1993):
+    β = [X_A X_B X_C]⁻¹ X_T stored online, targets located by chaining β-units out from the landmarks
+    in view (see the module docstring for every choice that is ours)."""
+
+    Params = LandmarkFramesParams
+    inputs: ClassVar = {
+        "ids": In(("slots",), np.int64, doc="identities in view (landmark_sensor.ids; −1 empty)"),
+        "xy": In(("slots", 2), doc="their egocentric positions (landmark_sensor.xy)"),
+        "place": In((), np.int64, optional=True, doc="the goal place the robot stands on (world.place; −1 none)"),
+    }
+    outputs: ClassVar = {
+        "goal": Out((2,), doc="estimated position of the goal place in the robot's frame [ahead, left] (m)"),
+        "bearing": Out((), doc="its bearing (rad, anticlockwise from ahead)"),
+        "distance": Out((), doc="its distance (m)"),
+        "located": Out((), np.bool_, doc="an estimate exists"),
+        "confidence": Out((), doc="1 / (1 + ε), ε the predicted error in readings' noise (0: not located)"),
+        "chain": Out((), doc="chain length of the estimate: β-units in series (−1: not located)"),
+        "units": Out((), doc="β-units stored"),
+        "landmark_units": Out((), doc="landmark units stored"),
+    }
+    state: ClassVar = ("lm_id", "unit_frame", "unit_target", "unit_beta", "unit_alive", "unit_n")
+    example: ClassVar = {"params": {"places": 1, "per_target": 2, "landmarks": 8, "choose": "random"},
+                         "inputs": {"ids": (4,), "xy": (4, 2)},
+                         "world": ARENA}
+
+    def build(self, ctx) -> None:
+        view = arena_view(ctx, "landmark_frames")
+        p = self.params
+        # every identity a landmark_sensor can report (ids or kinds): the default capacity cannot overflow
+        idents = len(np.union1d(view.landmark_ids, np.asarray(view.landmark_kinds).ravel()))
+        L = p.landmarks if p.landmarks is not None else max(idents, 1)
+        if p.places and p.goal >= p.places:
+            raise ValueError(f"landmark_frames '{self.name}': goal {p.goal} is not one of its {p.places} places")
+        B = ctx.batch
+        self.L, self.G = L, p.places
+        self.U = p.per_target * (L + p.places)
+        self.lm_id = np.full((B, L), -1, np.int64)  # identity of each landmark unit; −1: not alive
+        self.unit_frame = np.zeros((B, self.U, 3), np.int64)  # landmark-unit indices of A, B, C
+        self.unit_target = np.full((B, self.U), -1, np.int64)  # node: landmark unit, or L + place
+        self.unit_beta = np.zeros((B, self.U, 3))
+        self.unit_alive = np.zeros((B, self.U), bool)
+        self.unit_n = np.zeros((B, self.U))  # views each β-unit has averaged
+
+    # ------------------------------------------------------------------ memory
+
+    def _node(self, b: int, ident: int, create: bool) -> int:
+        """The landmark unit of ``ident`` in row ``b`` (−1 if none and not ``create``)."""
+        ids = self.lm_id[b]
+        hit = np.flatnonzero(ids == ident)
+        if len(hit):
+            return int(hit[0])
+        if not create:
+            return -1
+        free = np.flatnonzero(ids < 0)
+        if not len(free):
+            raise RuntimeError(f"landmark_frames '{self.name}': more than landmarks: {self.L} identities seen "
+                               "(raise the capacity)")
+        ids[free[0]] = ident
+        return int(free[0])
+
+    def _view(self, b: int, ids: np.ndarray, xy: np.ndarray, create: bool) -> tuple[np.ndarray, np.ndarray]:
+        """(nodes, positions) of the identities in view once each (one seen twice is ambiguous: dropped)."""
+        seen = ids >= 0
+        vals, counts = np.unique(ids[seen], return_counts=True)
+        single = set(vals[counts == 1].tolist())
+        nodes, pos = [], []
+        for k in np.flatnonzero(seen):
+            ident = int(ids[k])
+            if ident in single:
+                n = self._node(b, ident, create)
+                if n >= 0:
+                    nodes.append(n)
+                    pos.append(xy[k])
+        return np.array(nodes, np.int64), np.array(pos, np.float64).reshape(-1, 2)
+
+    def _store(self, b: int, target: int, nodes: np.ndarray, pos: np.ndarray, at: np.ndarray) -> None:
+        """One new β-unit for ``target`` (at egocentric ``at``) in a frame of the nearest landmarks in view."""
+        p = self.params
+        alive, tgt = self.unit_alive[b], self.unit_target[b]
+        mine = alive & (tgt == target)
+        if mine.sum() >= p.per_target:
+            return
+        stored = {tuple(sorted(f)) for f in self.unit_frame[b][mine].tolist()}
+        others = np.flatnonzero(nodes != target)
+        if len(others) < 3:
+            return
+        facing = others[(pos[others] - at) @ (-at) > 0.0]  # on the target's side that faces the robot
+        if len(facing) >= 3:
+            others = facing
+        d = np.hypot(*(pos[others] - at).T)
+        near = others[np.argsort(d, kind="stable")[: p.candidates]]
+        dist = dict(zip(near.tolist(), np.hypot(*(pos[near] - at).T).tolist()))
+        triples = sorted(combinations(near.tolist(), 3), key=lambda t: (sum(dist[i] for i in t), t))
+        for t in triples:
+            frame = nodes[list(t)]
+            if tuple(sorted(frame.tolist())) in stored:
+                continue
+            P = pos[list(t)]
+            if frame_shape(P) < p.min_shape:
+                continue
+            free = np.flatnonzero(~alive)
+            u = int(free[0])  # capacity per_target × targets: a free unit always exists
+            self.unit_frame[b, u] = frame
+            self.unit_target[b, u] = target
+            self.unit_beta[b, u] = beta_of(P, at)
+            self.unit_n[b, u] = 1.0
+            alive[u] = True
+            return
+
+    def _refine(self, b: int, nodes: np.ndarray, pos: np.ndarray, targets: dict[int, np.ndarray]) -> None:
+        """Every stored β-unit whose frame and target are in view learns: β ← β + (β_seen − β)/n, the running
+        mean of what it has seen (a linear unit's delta rule with rate 1/n)."""
+        alive = self.unit_alive[b]
+        if not alive.any():
+            return
+        slot = np.full(self.L + self.G, -1)
+        slot[nodes] = np.arange(len(nodes))
+        frame, tgt = self.unit_frame[b], self.unit_target[b]
+        for u in np.flatnonzero(alive & (slot[frame] >= 0).all(axis=1)):
+            at = targets.get(int(tgt[u]))
+            if at is None:
+                continue
+            P = pos[slot[frame[u]]]
+            if frame_shape(P) < self.params.min_shape:
+                continue
+            self.unit_n[b, u] += 1.0
+            self.unit_beta[b, u] += (beta_of(P, at) - self.unit_beta[b, u]) / self.unit_n[b, u]
+
+    def _learn(self, b: int, ids: np.ndarray, xy: np.ndarray, place: int) -> None:
+        nodes, pos = self._view(b, ids, xy, create=True)
+        targets = {int(n): pos[i] for i, n in enumerate(nodes)}
+        if 0 <= place < self.G:
+            targets[self.L + place] = np.zeros(2)
+        if len(nodes) >= 3:
+            self._refine(b, nodes, pos, targets)
+        if len(nodes) >= 4:
+            for i in range(len(nodes)):
+                self._store(b, int(nodes[i]), nodes, pos, pos[i])
+        if 0 <= place < self.G and len(nodes) >= 3:
+            self._store(b, self.L + place, nodes, pos, np.zeros(2))
+
+    # ------------------------------------------------------------------ recall
+
+    def locate(self, b: int, ids: np.ndarray, xy: np.ndarray, target: int) -> tuple[np.ndarray, float, int]:
+        """(position [ahead, left], ε, chain length) of node ``target`` in row ``b`` by spreading activation
+        from the landmarks in view; (NaN, inf, −1) when it cannot be reached."""
+        p = self.params
+        N = self.L + self.G
+        known = np.zeros(N, bool)
+        where = np.zeros((N, 2))
+        err = np.full(N, np.inf)
+        nodes, pos = self._view(b, ids, xy, create=False)
+        known[nodes], where[nodes], err[nodes] = True, pos, 1.0
+        if known[target]:
+            return where[target].copy(), 1.0, 0
+        alive = self.unit_alive[b]
+        frame, tgt, beta = self.unit_frame[b], self.unit_target[b], self.unit_beta[b]
+        for level in range(1, p.max_chain + 1):
+            ready = alive & known[frame].all(axis=1) & ~known[np.maximum(tgt, 0)]
+            us = np.flatnonzero(ready)
+            if not len(us):
+                break
+            bu = beta[us]
+            est = np.einsum("uk,ukd->ud", bu, where[frame[us]])
+            e2 = np.einsum("uk,uk->u", bu * bu, err[frame[us]] ** 2 + 1.0)
+            targets = tgt[us]
+            for t in np.unique(targets):
+                sel = np.flatnonzero(targets == t)
+                if p.choose == "weighted":
+                    w = 1.0 / e2[sel]
+                    where[t] = (w[:, None] * est[sel]).sum(axis=0) / w.sum()
+                    err[t] = math.sqrt(1.0 / w.sum())
+                else:
+                    if p.choose == "smallest_beta":
+                        k = sel[int(np.argmin(np.einsum("uk,uk->u", bu[sel], bu[sel])))]
+                    else:
+                        k = sel[int(self.rng.generator(b).integers(len(sel)))]
+                    where[t], err[t] = est[k], math.sqrt(e2[k])
+                known[t] = True
+            if known[target]:
+                return where[target].copy(), float(err[target]), level
+        return np.full(2, np.nan), math.inf, -1
+
+    # ------------------------------------------------------------------ the tick
+
+    def step(self, x, ctx: StepContext):
+        p, out, active = self.params, self.out, ctx.active
+        ids, xy = x["ids"], x["xy"]
+        place = x["place"] if "place" in x else None
+        target = self.L + p.goal if self.G else -1
+        for b in np.flatnonzero(active):
+            if ctx.learn:
+                self._learn(b, ids[b], xy[b], int(place[b]) if place is not None else -1)
+            if target >= 0:
+                g, e, n = self.locate(b, ids[b], xy[b], target)
+            else:
+                g, e, n = np.full(2, np.nan), math.inf, -1
+            ok = n >= 0
+            out["goal"][b] = g if ok else 0.0
+            out["bearing"][b] = math.atan2(g[1], g[0]) if ok else 0.0
+            out["distance"][b] = math.hypot(g[0], g[1]) if ok else 0.0
+            out["located"][b] = ok
+            out["confidence"][b] = 1.0 / (1.0 + e) if ok else 0.0
+            out["chain"][b] = n
+            out["units"][b] = self.unit_alive[b].sum()
+            out["landmark_units"][b] = (self.lm_id[b] >= 0).sum()
+        return out
