@@ -85,6 +85,8 @@ class LandmarkFramesParams(Params):
         "smallest_beta", description="how estimates of one target at one chain length are combined")
     goal: int = Field(0, ge=0, description="the place the outputs locate")
     max_chain: int = Field(32, ge=1, description="most levels of spreading activation")
+    locate_while_learning: bool = Field(True, description="search for the goal on learning ticks too (false: a "
+                                        "tour whose outputs nothing reads skips the search; outputs: not located)")
 
 
 def frame_shape(P: np.ndarray) -> float:
@@ -92,6 +94,22 @@ def frame_shape(P: np.ndarray) -> float:
     det = (P[1, 0] - P[0, 0]) * (P[2, 1] - P[0, 1]) - (P[2, 0] - P[0, 0]) * (P[1, 1] - P[0, 1])
     s2 = max(float(np.sum((P[i] - P[j]) ** 2)) for i, j in ((0, 1), (1, 2), (0, 2)))
     return abs(float(det)) / s2 if s2 > 0.0 else 0.0
+
+
+def frame_shapes(P: np.ndarray) -> np.ndarray:
+    """:func:`frame_shape` of many frames ``P`` (n, 3, 2) at once."""
+    e1, e2 = P[:, 1] - P[:, 0], P[:, 2] - P[:, 0]
+    det = np.abs(e1[:, 0] * e2[:, 1] - e2[:, 0] * e1[:, 1])
+    s2 = np.max(np.stack([(e1 * e1).sum(1), (e2 * e2).sum(1), ((P[:, 2] - P[:, 1]) ** 2).sum(1)]), axis=0)
+    return np.divide(det, s2, out=np.zeros_like(det), where=s2 > 0.0)
+
+
+def _first_of_groups(sorted_groups: np.ndarray) -> np.ndarray:
+    """A mask of the first entry of each run of equal values."""
+    first = np.empty(len(sorted_groups), bool)
+    first[0] = True
+    np.not_equal(sorted_groups[1:], sorted_groups[:-1], out=first[1:])
+    return first
 
 
 def beta_of(P: np.ndarray, target: np.ndarray) -> np.ndarray:
@@ -221,15 +239,26 @@ class LandmarkFrames(Module):
         slot = np.full(self.L + self.G, -1)
         slot[nodes] = np.arange(len(nodes))
         frame, tgt = self.unit_frame[b], self.unit_target[b]
-        for u in np.flatnonzero(alive & (slot[frame] >= 0).all(axis=1)):
-            at = targets.get(int(tgt[u]))
-            if at is None:
-                continue
-            P = pos[slot[frame[u]]]
-            if frame_shape(P) < self.params.min_shape:
-                continue
-            self.unit_n[b, u] += 1.0
-            self.unit_beta[b, u] += (beta_of(P, at) - self.unit_beta[b, u]) / self.unit_n[b, u]
+        has = np.zeros(self.L + self.G, bool)
+        at = np.zeros((self.L + self.G, 2))
+        for n, xy in targets.items():
+            has[n], at[n] = True, xy
+        us = np.flatnonzero(alive & (slot[frame] >= 0).all(axis=1) & has[np.maximum(tgt, 0)])
+        if not len(us):
+            return
+        P = pos[slot[frame[us]]]  # (n, 3, 2)
+        ok = frame_shapes(P) >= self.params.min_shape
+        us, P = us[ok], P[ok]
+        if not len(us):
+            return
+        M = np.ones((len(us), 3, 3))
+        M[:, :2, :] = P.transpose(0, 2, 1)
+        X = np.ones((len(us), 3, 1))
+        X[:, :2, 0] = at[tgt[us]]
+        seen = np.linalg.solve(M, X)[:, :, 0]
+        n = self.unit_n[b]
+        n[us] += 1.0
+        self.unit_beta[b, us] += (seen - self.unit_beta[b, us]) / n[us, None]
 
     def _learn(self, b: int, ids: np.ndarray, xy: np.ndarray, place: int) -> None:
         nodes, pos = self._view(b, ids, xy, create=True)
@@ -269,19 +298,31 @@ class LandmarkFrames(Module):
             est = np.einsum("uk,ukd->ud", bu, where[frame[us]])
             e2 = np.einsum("uk,uk->u", bu * bu, err[frame[us]] ** 2 + 1.0)
             targets = tgt[us]
-            for t in np.unique(targets):
-                sel = np.flatnonzero(targets == t)
-                if p.choose == "weighted":
-                    w = 1.0 / e2[sel]
-                    where[t] = (w[:, None] * est[sel]).sum(axis=0) / w.sum()
-                    err[t] = math.sqrt(1.0 / w.sum())
+            order = np.argsort(targets, kind="stable")  # by target, then unit index (older first)
+            targets, est, e2, bu = targets[order], est[order], e2[order], bu[order]
+            step = np.empty(len(targets), bool)
+            step[0] = True
+            np.not_equal(targets[1:], targets[:-1], out=step[1:])
+            firsts = np.flatnonzero(step)
+            group = np.cumsum(step) - 1
+            uniq = targets[firsts]
+            if p.choose == "weighted":
+                w = 1.0 / e2
+                wsum = np.bincount(group, weights=w)
+                where[uniq, 0] = np.bincount(group, weights=w * est[:, 0]) / wsum
+                where[uniq, 1] = np.bincount(group, weights=w * est[:, 1]) / wsum
+                err[uniq] = np.sqrt(1.0 / wsum)
+            else:
+                if p.choose == "smallest_beta":
+                    norm = np.einsum("uk,uk->u", bu, bu)
+                    pick = np.lexsort((np.arange(len(norm)), norm, group))  # smallest ‖β‖ first in each group
+                    pick = pick[_first_of_groups(group[pick])]
                 else:
-                    if p.choose == "smallest_beta":
-                        k = sel[int(np.argmin(np.einsum("uk,uk->u", bu[sel], bu[sel])))]
-                    else:
-                        k = sel[int(self.rng.generator(b).integers(len(sel)))]
-                    where[t], err[t] = est[k], math.sqrt(e2[k])
-                known[t] = True
+                    sizes = np.diff(np.append(firsts, len(targets)))
+                    draw = self.rng.generator(b).random(len(uniq))
+                    pick = firsts + np.minimum((draw * sizes).astype(np.int64), sizes - 1)
+                where[uniq], err[uniq] = est[pick], np.sqrt(e2[pick])
+            known[uniq] = True
             if known[target]:
                 return where[target].copy(), float(err[target]), level
         return np.full(2, np.nan), math.inf, -1
@@ -296,7 +337,7 @@ class LandmarkFrames(Module):
         for b in np.flatnonzero(active):
             if ctx.learn:
                 self._learn(b, ids[b], xy[b], int(place[b]) if place is not None else -1)
-            if target >= 0:
+            if target >= 0 and (p.locate_while_learning or not ctx.learn):
                 g, e, n = self.locate(b, ids[b], xy[b], target)
             else:
                 g, e, n = np.full(2, np.nan), math.inf, -1

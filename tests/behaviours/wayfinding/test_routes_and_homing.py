@@ -1,0 +1,80 @@
+"""topological_map (thesis ch. 7's route baseline) and homing (ch. 1's path integration): by hand."""
+
+import math
+
+import numpy as np
+import pytest
+
+from animat.checks import check_module, standalone, step_context
+from animat.module import MODULES, load_builtins
+
+load_builtins()
+
+WORLD = {"type": "arena", "size": [20.0, 10.0], "landmarks": [{"id": i, "at": [1.0 + i, 1.0]} for i in range(8)]}
+
+
+def topo(**params):
+    return standalone(MODULES["topological_map"], {"signature": 2, **params},
+                      {"ids": (4,), "pose": (3,), "place": ()}, world=WORLD)
+
+
+def see(mod, ids, pose, place=-1, learn=True):
+    x = {"ids": np.array([ids + [-1] * (4 - len(ids))]), "pose": np.array([pose]), "place": np.array([place])}
+    return mod.step(x, step_context(learn=learn))
+
+
+def test_places_edges_and_the_heading_to_the_next_place_on_the_route():
+    m = topo()
+    # a walk east: place {0,1} at x=0, {1,2} at x=2, {2,3} at x=5 (the goal), signature = 2 nearest ids
+    see(m, [0, 1, 5], (0.0, 0.0, 0.0))
+    see(m, [1, 2], (2.0, 0.0, 0.0))
+    see(m, [2, 3], (5.0, 0.0, 0.0), place=0)
+    m.reset(np.ones(1, bool))
+    out = see(m, [1, 0], (0.3, 0.0, math.pi / 2), learn=False)  # back at {0,1}, facing north
+    assert out["located"][0] and out["hops"][0] == 2 and out["confidence"][0] == pytest.approx(1 / 3)
+    # the next place {1,2} was entered 2 m east of {0,1}'s entry: facing north, that is 2 m to the right
+    assert np.allclose(out["goal"][0], [0.0, -2.0]) and out["bearing"][0] == pytest.approx(-math.pi / 2)
+    back = see(m, [3, 2], (5.0, 0.0, 0.0), learn=False)
+    assert back["hops"][0] == 0 and back["located"][0]
+    unknown = see(m, [6, 7], (9.0, 0.0, 0.0), learn=False)
+    assert not unknown["recognised"][0] and not unknown["located"][0] and unknown["hops"][0] == -1
+    assert out["places"][0] == 3 and out["edges"][0] == 2
+
+
+def test_a_route_is_walked_backwards_with_the_displacement_negated():
+    m = topo()
+    see(m, [2, 3], (5.0, 0.0, 0.0), place=0)  # the goal first, then west
+    see(m, [1, 2], (2.0, 0.0, 0.0))
+    out = see(m, [1, 2], (2.0, 0.0, 0.0), learn=False)
+    assert out["hops"][0] == 1 and np.allclose(out["goal"][0], [3.0, 0.0])
+
+
+def test_no_edge_across_trials_and_capacity_errors_name_the_module():
+    m = topo()
+    see(m, [0, 1], (0.0, 0.0, 0.0))
+    m.reset(np.ones(1, bool))
+    see(m, [1, 2], (2.0, 0.0, 0.0))
+    assert m.out["edges"][0] == 0
+    small = topo(places=1)
+    see(small, [0, 1], (0.0, 0.0, 0.0))
+    with pytest.raises(RuntimeError, match=r"topological_map 'm': more than places: 1 places recognised"):
+        see(small, [1, 2], (2.0, 0.0, 0.0))
+
+
+def test_homing_points_back_to_the_origin_and_on_to_a_remembered_place():
+    home = standalone(MODULES["homing"], {"error_per_m": 0.1}, {"pose": (3,), "travelled": ()})
+    out = home.step({"pose": np.array([[3.0, 4.0, math.pi]]), "travelled": np.array([10.0])}, step_context())
+    assert np.allclose(out["goal"][0], [3.0, 4.0]) and out["distance"][0] == pytest.approx(5.0)
+    assert out["confidence"][0] == pytest.approx(0.5)  # 1 / (1 + 0.1 × 10 m)
+    on = standalone(MODULES["homing"], {"remember": 0}, {"pose": (3,), "travelled": (), "place": ()})
+    x = {"pose": np.array([[1.0, 1.0, 0.0]]), "travelled": np.array([2.0]), "place": np.array([-1])}
+    assert not on.step(x, step_context())["located"][0]
+    on.step({**x, "place": np.array([0])}, step_context())  # standing on place 0 at (1, 1)
+    out = on.step({**x, "pose": np.array([[1.0, 3.0, math.pi / 2]]), "travelled": np.array([4.0])}, step_context())
+    assert out["located"][0] and np.allclose(out["goal"][0], [-2.0, 0.0])  # 2 m straight behind
+    assert out["confidence"][0] == pytest.approx(1 / (1 + 0.05 * 2.0))
+
+
+@pytest.mark.parametrize("name", ["topological_map", "homing"])
+def test_conformance(name):
+    check_module(MODULES[name])
