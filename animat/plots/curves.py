@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..metrics import short_names, stat
+from ..metrics import best_index, short_names, stat
 
 
 def cell_label(params: dict, sweep: dict) -> str:
@@ -27,7 +27,7 @@ def cell_label(params: dict, sweep: dict) -> str:
 
 
 def _save(fig, path: Path) -> None:
-    from ..runs import atomic_write
+    from ..rundir import atomic_write
 
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
@@ -87,7 +87,9 @@ def sweep_curve(scenario, summary: dict, f, path: Path) -> None:
             if not group:
                 continue
             scores = [stat(np.array(c["metrics"][f.metric]["values"], float), "mean") for c in group]
-            pick = int((np.nanargmin if f.best == "min" else np.nanargmax)(scores)) if f.best_over else 0
+            pick = best_index(scores, f.best) if f.best_over else 0
+            if pick is None:  # no number in any cell of the group yet
+                continue
             m = group[pick]["metrics"][f.metric]
             xs.append(x)
             ys.append(m["mean"])
@@ -188,7 +190,7 @@ def compare_curves(series: list[tuple[str, dict[str, np.ndarray]]], metric: str,
             grid[i, : len(v)] = v
             grid[i, len(v):] = v[-1]
         x = np.arange(1, n + 1)
-        line, = ax.plot(x, np.median(grid, axis=0), label=f"{label} ({len(runs)} runs)")
+        line, = ax.plot(x, np.median(grid, axis=0), label=f"{label} ({len(runs)} run{'' if len(runs) == 1 else 's'})")
         lo, hi = np.percentile(grid, [25, 75], axis=0)
         ax.fill_between(x, lo, hi, color=line.get_color(), alpha=0.2, lw=0)
     ax.set_xlabel("trial")
