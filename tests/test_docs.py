@@ -114,9 +114,8 @@ def test_every_summary_is_documented_in_the_metrics_section():
 
 
 def test_every_registered_type_is_in_the_contents_of_modules_md():
-    from animat.module import MODULES, WORLDS, load_builtins
+    from animat.registry import MODULES, WORLDS
 
-    load_builtins()
     text = (DOCS / "modules.md").read_text()
     contents = text[text.index("Contents:"):text.index("\n## ")]
     missing = sorted(n for n in [*WORLDS, *MODULES] if f"[{n}]" not in contents and f"`{n}`" not in contents)

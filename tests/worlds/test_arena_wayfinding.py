@@ -9,9 +9,7 @@ from typer.testing import CliRunner
 
 from animat.checks import example_world
 from animat.cli.main import app
-from animat.module import load_builtins
 
-load_builtins()
 runner = CliRunner()
 
 BIG = {"type": "arena", "size": [50.0, 50.0],

@@ -7,11 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from animat.checks import check_module, standalone, step_context
-from animat.module import MODULES, load_builtins
-
-load_builtins()
 from animat.behaviours.wayfinding.landmark_frames import beta_of, frame_shape  # noqa: E402
+from animat.checks import check_module, standalone, step_context
+from animat.registry import MODULES
 
 FRAMES = MODULES["landmark_frames"]
 SLOTS = 12

@@ -6,9 +6,7 @@ import numpy as np
 import pytest
 
 from animat.checks import check_module, standalone, step_context
-from animat.module import MODULES, load_builtins
-
-load_builtins()
+from animat.registry import MODULES
 
 WORLD = {"type": "arena", "size": [20.0, 10.0], "landmarks": [{"id": i, "at": [1.0 + i, 1.0]} for i in range(8)]}
 

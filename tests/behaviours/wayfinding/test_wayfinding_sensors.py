@@ -6,9 +6,7 @@ import numpy as np
 import pytest
 
 from animat.checks import check_module, standalone, step_context
-from animat.module import MODULES, load_builtins
-
-load_builtins()
+from animat.registry import MODULES
 
 # robot at (2, 2) facing +y; landmark 0 ahead 3 m, 1 behind a disc, 2 to the right 1 m, 3 out of range
 ROOM = {"type": "arena", "size": [10.0, 10.0], "start": {"pose": [2.0, 2.0, 90.0]},
