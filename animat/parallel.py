@@ -11,7 +11,7 @@ from pathlib import Path
 
 from .backends import Backend, Result, Task, make_backend
 from .backends.local import default_workers
-from .runs import Job
+from .rundir import Job
 from .signals import Interrupts
 
 __all__ = ["default_workers", "run_jobs"]

@@ -36,14 +36,14 @@ expect:
      best_over: [agent.modules.critic.lr], thesis: "λ = 1 (Widrow-Hoff) is worst — Sutton 1988 fig. 5"}
   - {metric: rms_error, rule: "mean in [0.07, 0.11]",
      best_over: [agent.modules.critic.lam, agent.modules.critic.lr],
-     thesis: "best error about 0.08–0.09 (replications; FACTS.md)"}
+     thesis: "best error about 0.08–0.09 (replications; docs/literature.md)"}
   - {metric: rms_error, rule: "mean in [0.15, 0.20]", where: {agent.modules.critic.lam: 1.0},
      best_over: [agent.modules.critic.lr], thesis: "about 0.17–0.18 at λ = 1 with its best α (replications)"}
 figures:
   - {kind: sweep, metric: rms_error, x: agent.modules.critic.lr, series: agent.modules.critic.lam,
-     file: error-vs-alpha.png, ylim: [0.0, 0.8],
+     file: error-vs-alpha.png, ylim: [0.0, 0.8], xlabel: "α (learning rate)", series_label: "λ", ylabel: "RMS error",
      title: "Single presentation: RMS error vs α per λ (Sutton 1988 fig. 4)"}
   - {kind: sweep, metric: rms_error, x: agent.modules.critic.lam, best_over: [agent.modules.critic.lr],
-     file: best-error-vs-lambda.png, title: "Single presentation: error at the best α vs λ (Sutton 1988 fig. 5)"}
+     file: best-error-vs-lambda.png, xlabel: "λ", ylabel: "RMS error at the best α", title: "Single presentation: error at the best α vs λ (Sutton 1988 fig. 5)"}
 quick:
   runs: 30

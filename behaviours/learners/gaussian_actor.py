@@ -1,10 +1,10 @@
-"""Gaussian action unit with learned mean and standard deviation (Williams 1992; thesis 3.2, FACTS.md ch. 3).
+"""Gaussian action unit with learned mean and standard deviation (Williams 1992; thesis 3.2, docs/literature.md ch. 3).
 
 Williams (1992, Machine Learning 8:229–256) gives, for an action y drawn from a
 Gaussian N(μ, σ²), the REINFORCE eligibilities ∂ln π/∂μ = (y − μ)/σ² and
 ∂ln π/∂σ = ((y − μ)² − σ²)/σ³. Scaled by σ² (his recommended step sizes
 α ∝ σ²) they give the rules the thesis uses for adaptive exploration
-(section 3.2, fig. 3.6; FACTS.md chapter 3)
+(section 3.2, fig. 3.6; docs/literature.md chapter 3)
 
     Δμ = α_μ (e − b) (y − μ)
     Δσ = α_σ (e − b) ((y − μ)² − σ²) / σ
@@ -167,7 +167,10 @@ class GaussianActor(Module):
         if p.sigma.learn:
             np.multiply(self.trace_sigma, (self._rate(self._lr_sigma, ctx) * err)[:, None, None], out=self._dw)
             self.s += self._dw
-            np.clip(self.s, p.sigma.min, p.sigma.max, out=self.s, where=live[:, None, None])
+            if live.all():  # a plain clip: where= costs several times more
+                np.clip(self.s, p.sigma.min, p.sigma.max, out=self.s)
+            else:
+                np.clip(self.s, p.sigma.min, p.sigma.max, out=self.s, where=live[:, None, None])
 
     def step(self, x, ctx):
         phi, p, out, active = x["features"], self.params, self.out, ctx.active
