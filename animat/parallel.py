@@ -27,8 +27,10 @@ def run_jobs(scenario, jobs: list[Job], out: Path, workers: int | None = None, s
     tasks = [Task(scenario.doc, job, Path(out)) for job in jobs]
     with _Progress(show, _total_trials(scenario, jobs), scenario.name) as bar, Interrupts() as holder:
         results: list[Result] = backend.run(tasks, bar.advance, holder)
-    failed = {r.task.job.index: r.error for r in results if r.status == "failed"}
-    stopped = holder["interrupt"] or any(r.status == "interrupted" for r in results)
+        failed = {r.task.job.index: r.error for r in results if r.status == "failed"}
+        stopped = holder["interrupt"] or any(r.status == "interrupted" for r in results)
+        if not stopped:
+            bar.complete()  # trials a stop criterion skipped count as run
     return ("interrupted" if stopped else "complete"), failed
 
 
@@ -68,8 +70,11 @@ class _Progress:
             self.ticks += ticks
             self.bar.update(self.task, advance=trials, steps=self.ticks)
 
-    def __exit__(self, *exc):
+    def complete(self) -> None:
         if self.show:
             self.bar.update(self.task, completed=self.total)
+
+    def __exit__(self, *exc):
+        if self.show:
             self.bar.__exit__(*exc)
         return False

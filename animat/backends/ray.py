@@ -58,8 +58,9 @@ class RayBackend:
 
     def connect(self):
         """Join (or start) Ray; returns the ``ray`` module."""
-        if self.address is None:
-            # a Ray started here advertises 127.0.0.1, not this machine's network address; read at import
+        if self.address is None or _loopback(self.address):
+            # a Ray started here (or a cluster on 127.0.0.1) uses 127.0.0.1, not this machine's network
+            # address: Ray reads this at import
             os.environ.setdefault("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")
         ray = import_ray()
         if ray.is_initialized():
@@ -74,7 +75,11 @@ class RayBackend:
                 ray.init(num_cpus=self.num_cpus or default_workers(), **quiet)
         except (ConnectionError, RuntimeError, ValueError) as exc:
             where = f"at {self.address}" if self.address else "on this machine"
-            raise BackendError(f"--backend ray: cannot start or join a Ray cluster {where}: {exc}") from None
+            hint = ""
+            if self.address is not None and "RAY_AUTH_MODE" not in os.environ:
+                hint = (" (a cluster from `ray start` checks a token: export RAY_AUTH_MODE=token, with the head "
+                        "node's ~/.ray/auth_token on this machine)")
+            raise BackendError(f"--backend ray: cannot start or join a Ray cluster {where}: {exc}{hint}") from None
         self._owned = True
         return ray
 
@@ -129,6 +134,11 @@ class RayBackend:
         for rel, data in files.items():
             atomic_write(Path(task.out) / rel, data)
         return Result(task, status, error)
+
+
+def _loopback(address: str) -> bool:
+    host = address.removeprefix("ray://").rsplit(":", 1)[0].strip("[]")
+    return host in ("localhost", "::1") or host.startswith("127.")
 
 
 def job_inputs(task: Task) -> dict[str, bytes]:
