@@ -1,6 +1,7 @@
 """``animat``: run, validate and inspect scenarios.
 
-Exit codes: 0 ok, 1 an ``expect`` failed, 2 invalid input, 130 interrupted.
+Exit codes: 0 ok, 1 an ``expect`` failed or the run failed (a job raised, or a port became NaN/inf),
+2 invalid input, 130 interrupted.
 Heavy imports (numpy, matplotlib) happen inside the commands so ``--help`` is fast.
 """
 
@@ -12,13 +13,15 @@ from pathlib import Path
 
 import typer
 
-from animat.cli import explain, fuzzy
+from animat.cli import explain, fuzzy, tune
+from animat.cli.common import fail, load, open_run_dir, stop
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
                   help="Modular adaptive agents in YAML: run the experiments of Prescott (1993) and your own.")
 
 app.add_typer(fuzzy.app, name="fuzzy")  # animat fuzzy check | plot | extract (cli/fuzzy.py)
 app.command()(explain.explain)  # animat explain FILE [--run DIR --trial K --tick T] (cli/explain.py)
+app.command(name="tune")(tune.tune)  # animat tune FILE [--variants A B ...] (cli/tune.py)
 
 SET_HELP = "Override a value: path.to.key=value (repeatable)."
 BACKEND_HELP = "Where jobs run: local (processes on this machine) or ray (docs/scaling.md)."
@@ -39,50 +42,14 @@ def _root(version: bool = typer.Option(False, "--version", is_eager=True, callba
     """Modular adaptive agents in YAML: run the experiments of Prescott (1993) and your own."""
 
 
-def _fail(exc) -> None:
-    """Print located problems to stderr and exit 2 (no traceback)."""
-    typer.echo(str(exc), err=True)
-    n = len(getattr(exc, "problems", [])) or 1
-    typer.echo(f"{n} problem{'s' if n != 1 else ''} found", err=True)
-    raise typer.Exit(2)
-
-
-def _load(file: Path, sets: list[str], quick: bool):
-    from animat.dsl import ScenarioError, load_scenario
-
-    try:
-        return load_scenario(str(file), sets or [], quick=quick)
-    except ScenarioError as exc:
-        _fail(exc)
+# the helpers every command shares live in cli/common.py (a command module imports them from there)
+_fail, _load, _open_run_dir, _stop = fail, load, open_run_dir, stop
 
 
 def _text(file: Path) -> str:
     from animat.dsl.loader import read_file
 
     return read_file(str(file))  # already read and validated by _load: it cannot fail here
-
-
-def _open_run_dir(path: Path, what: str = "a run directory"):
-    """(RunDir, source, scenario) of an existing run directory; every way it can be wrong is exit 2."""
-    from animat.dsl import ScenarioError
-    from animat.rundir import RunDir, RunDirError
-
-    rd = RunDir(path)
-    try:
-        source = rd.source()
-        return rd, source, rd.scenario(source)
-    except OSError as exc:
-        _stop(f"{path}: not {what} ({exc.strerror}: {exc.filename})")
-    except RunDirError as exc:
-        _stop(str(exc))
-    except ScenarioError as exc:
-        _fail(exc)
-
-
-def _stop(message: str) -> None:
-    """A problem with a file or directory that is not a scenario's: the message, exit 2."""
-    typer.echo(message, err=True)
-    raise typer.Exit(2)
 
 
 def _grid_sets(grid: list[str]) -> list[str]:
@@ -254,9 +221,9 @@ def replay(
         _stop(f"{run_dir}: not a run directory with probes.npz ({exc.strerror})")
     except RunDirError as exc:
         _stop(str(exc))
-    if scenario.world_cls.type_name != "arena":
-        typer.echo(f"{run_dir}: replay draws an arena world; this run's world is "
-                   f"'{scenario.world_cls.type_name}'", err=True)
+    if "trajectories" not in scenario.world_cls.capabilities:
+        typer.echo(f"{run_dir}: replay draws a world with the capability 'trajectories' (the arena); this run's "
+                   f"world is '{scenario.world_cls.type_name}'", err=True)
         raise typer.Exit(2)
     phases = [p.name for p in scenario.spec.schedule.phases] or ["main"]
     if phase is not None and phase not in phases:
@@ -265,8 +232,23 @@ def replay(
     if cell is not None and cell >= max(len(scenario.cells), 1):
         typer.echo(f"--cell: {cell} is not a cell (the run has {len(scenario.cells) or 'no'} sweep cells)", err=True)
         raise typer.Exit(2)
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+    bar = Progress(TextColumn(f"{out.name}"), BarColumn(), MofNCompleteColumn(), TextColumn("frames  ETA"),
+                   TimeRemainingColumn(), console=Console(stderr=True), transient=True)
+    task = None
+
+    def advance(frame: int, frames: int) -> None:
+        nonlocal task
+        if task is None:
+            task = bar.add_task("replay", total=frames)
+        bar.update(task, completed=frame + 1)
+
     try:
-        frames = render(scenario, probes, out, trial - 1, run=run, phase=phase, cell=cell, fps=fps, every=every)
+        with bar:
+            frames = render(scenario, probes, out, trial - 1, run=run, phase=phase, cell=cell, fps=fps, every=every,
+                            progress=advance)
     except ValueError as exc:
         typer.echo(str(exc), err=True)
         raise typer.Exit(2) from None
@@ -311,11 +293,10 @@ def validate(
 @app.command()
 def modules() -> None:
     """List the registered module and world types."""
-    from animat.module import MODULES, WORLDS, load_builtins
+    from animat.registry import MODULES, WORLDS
 
-    load_builtins()
     width = shutil.get_terminal_size((100, 24)).columns
-    for title, table in (("worlds", WORLDS), ("modules", MODULES)):
+    for title, table in (("worlds", WORLDS.available()), ("modules", MODULES.available())):
         typer.echo(f"{title}:")
         for name, cls in sorted(table.items()):
             typer.echo(f"  {name:<18} {_summary_line(cls.__doc__, width - 21)}")
@@ -333,23 +314,39 @@ def _summary_line(doc: str | None, width: int) -> str:
 def describe(type_name: str = typer.Argument(..., metavar="TYPE")) -> None:
     """Show a module's or world's params and ports."""
     from animat.dsl.errors import suggest
-    from animat.module import MODULES, WORLDS, load_builtins
+    from animat.registry import MODULES, WORLDS, RegistryError
 
-    load_builtins()
-    cls = MODULES.get(type_name) or WORLDS.get(type_name)
-    if cls is None:
+    table = MODULES if type_name in MODULES else WORLDS
+    if type_name not in table:
         typer.echo(f"unknown type '{type_name}'{suggest(type_name, [*MODULES, *WORLDS])}", err=True)
         raise typer.Exit(2)
+    try:
+        cls = table[type_name]
+    except RegistryError as exc:
+        typer.echo(str(exc), err=True)
+        raise typer.Exit(2) from None
     typer.echo(f"{type_name} — {(cls.__doc__ or '').strip().splitlines()[0] if cls.__doc__ else ''}")
     typer.echo("params:")
     for name, f in cls.Params.model_fields.items():
-        default = "required" if f.is_required() else f"default {f.get_default(call_default_factory=True)!r}"
+        default = "required" if f.is_required() else f"default {yaml_value(f.get_default(call_default_factory=True))}"
         typer.echo(f"  {name:<16} {default:<22} {f.description or ''}")
     for title, ports in (("inputs" if type_name in MODULES else "commands", cls.inputs), ("outputs", cls.outputs)):
         typer.echo(f"{title}:")
         for name, p in ports.items():
             opt = " (optional)" if getattr(p, "optional", False) else ""
             typer.echo(f"  {name:<16} shape {tuple(p.shape)!s:<10} {p.doc}{opt}")
+
+
+def yaml_value(v) -> str:
+    """A param's default as it would be written in a scenario file (YAML flow: ``{cart: 0.0, pole: 0.0}``,
+    ``true``, ``null``, ``sigmoid``), not as a Python repr."""
+    import yaml
+    from pydantic import BaseModel
+
+    if isinstance(v, BaseModel):
+        v = v.model_dump(mode="json", exclude_none=True)
+    text = yaml.safe_dump(v, default_flow_style=True, allow_unicode=True, width=10_000, sort_keys=False).strip()
+    return text.removesuffix("\n...").removesuffix("...").strip()
 
 
 @app.command()

@@ -134,7 +134,8 @@ def _damage_empty(p: Path):
 def test_a_damaged_checkpoint_is_named_with_what_to_do(tmp_path, damage, why):
     out = small_run(tmp_path)
     ckpt = out / "checkpoints" / "job-0000.npz"
-    (out / "parts" / "job-0000.npz").unlink()  # so that resuming reads the checkpoint
+    (out / "parts" / "job-0000.npz").unlink()  # as if interrupted: resuming reads the checkpoint
+    (out / "summary.json").unlink()
     damage(ckpt)
     with pytest.raises(RunDirError) as exc:
         load_npz(ckpt)
@@ -152,6 +153,7 @@ def test_deleting_a_damaged_checkpoint_and_resuming_gives_the_same_numbers(tmp_p
     before = (out / "metrics.csv").read_text()
     (out / "parts" / "job-0000.npz").unlink()
     (out / "checkpoints" / "job-0000.npz").unlink()
+    (out / "summary.json").unlink()
     proc = animat("run", "--resume", str(out), "--quiet", "--no-figures")
     assert proc.returncode == 0, proc.stderr
     assert (out / "metrics.csv").read_text() == before
