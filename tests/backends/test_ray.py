@@ -86,8 +86,10 @@ def test_ctrl_c_stops_the_tasks_and_resume_on_ray_reaches_the_same_bytes(tmp_pat
     monkeypatch.setattr(parallel._Progress, "advance", advance)
     cut = run(tmp_path, "cut", sets, backend=local_ray)
     assert cut.status == "interrupted" and cut.exit_code == 130
+    # a running task stopped at a tick and sent its checkpoint back; one not started yet returned at once
     states = [str(np.load(p)["meta/status"]) for p in (cut.path / "checkpoints").iterdir()]
-    assert states == ["interrupted", "interrupted"]  # both tasks stopped at a tick and sent their checkpoint
+    assert states and set(states) == {"interrupted"}
+    assert not (cut.path / "parts").exists() or not any((cut.path / "parts").iterdir())
     scenario = load_scenario(str(tmp_path / "cut.yaml"), sets)
     source = {"file": str(tmp_path / "cut.yaml"), "text": (tmp_path / "cut.yaml").read_text(), "sets": sets}
     resumed = run_scenario(scenario, source, cut.path, progress=False, figures=False, backend=local_ray)
