@@ -20,7 +20,7 @@ from typing import Any
 
 import yaml
 
-from .runs import atomic_write
+from .rundir import atomic_write
 
 CSS = """
 body { font: 15px/1.45 system-ui, -apple-system, "Segoe UI", sans-serif; color: #222;
@@ -106,11 +106,11 @@ def _read_yaml(path: Path) -> tuple[str, dict]:
     """
     try:
         text = path.read_text(encoding="utf-8")
-    except OSError:
+    except (OSError, UnicodeDecodeError):
         return "", {}
     try:
         data = yaml.safe_load(text)
-    except yaml.YAMLError:
+    except (yaml.YAMLError, RecursionError):
         return text, {}
     if not isinstance(data, dict):
         return text, {}

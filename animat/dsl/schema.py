@@ -9,7 +9,9 @@ from __future__ import annotations
 import re
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
+from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
+
+from .tune import TuneSpec
 
 
 class Strict(BaseModel):
@@ -76,7 +78,8 @@ class ScheduleSpec(Strict):
 
 
 BUILTIN_METRICS = ("trial_steps", "trial_return", "trials")
-Summary = Literal["mean", "last", "first", "sum", "min", "max", "count", "trials_to", "steps_to"]
+Summary = Literal["mean", "last", "first", "sum", "min", "max", "count", "trials_to", "steps_to",
+                  "median", "nanmean", "nanmedian", "nanmax"]  # nan…: over the trials whose value is not NaN
 
 
 class MetricSpec(Strict):
@@ -150,7 +153,7 @@ class ExpectSpec(Strict):
 
 
 def _expect(v: Any) -> Any:
-    """Accept DESIGN's mapping form ``{metric: {mean: ">= 0.9"}}`` beside the list form."""
+    """Accept the mapping form ``{metric: {mean: ">= 0.9"}}`` beside the list form."""
     if isinstance(v, dict):
         out = []
         for metric, rules in v.items():
@@ -215,8 +218,9 @@ class FigureSpec(Strict):
     log: bool = Field(False, description="learning_curve, metric_series: a logarithmic y axis")
     metrics: list[str] = Field(default_factory=list, description="metric_series: scalar metrics read as one curve")
     xs: list[float] = Field(default_factory=list, description="metric_series: the x of each metric")
-    xlabel: str = Field("", description="metric_series: the x axis label")
-    ylabel: str = Field("", description="metric_series: the y axis label")
+    xlabel: str = Field("", description="metric_series, sweep, learning_curve: the x axis label (e.g. α for lr)")
+    ylabel: str = Field("", description="metric_series, sweep, learning_curve: the y axis label")
+    series_label: str = Field("", description="sweep: the legend's name of the series param (e.g. λ for lam)")
     shade: Literal["sigmoid", "signed"] = Field(
         "sigmoid", description="receptive_fields: colour each unit by σ(w) (a logistic output), or by w/max|w| "
         "(weights of any scale, e.g. an ASE's), labelled with w")
@@ -254,6 +258,13 @@ class FigureSpec(Strict):
 
 
 NAME = r"^[A-Za-z0-9][A-Za-z0-9_.-]*$"
+PACKAGE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+
+
+def _plugin(v: str) -> str:
+    if not PACKAGE.match(v):
+        raise ValueError("expected a top-level package name (an identifier such as my_animat_modules)")
+    return v
 
 
 class ScenarioSpec(Strict):
@@ -269,7 +280,10 @@ class ScenarioSpec(Strict):
     metrics: list[Annotated[MetricSpec, BeforeValidator(_metric)]] = Field(default_factory=list)
     expect: Annotated[list[ExpectSpec], BeforeValidator(_expect)] = Field(default_factory=list)
     sweep: dict[str, list[Any]] = Field(default_factory=dict, description="param path -> values (a grid)")
-    plugins: list[str] = Field(default_factory=list, description="packages whose modules may be named")
+    plugins: list[Annotated[str, AfterValidator(_plugin)]] = Field(
+        default_factory=list, description="top-level packages whose classes may be named as package.module:Class")
     record: list[Annotated[RecordSpec, BeforeValidator(_record)]] = Field(default_factory=list)
     figures: list[FigureSpec] = Field(default_factory=list)
     quick: dict[str, Any] = Field(default_factory=dict, description="overrides for --quick runs")
+    tune: TuneSpec | None = Field(None, description="animat tune: a search space, objective and budget "
+                                  "(docs/tuning.md); animat run ignores it")
