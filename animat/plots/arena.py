@@ -36,7 +36,7 @@ def trial_obstacles(scenario, run: int, phase: int, trial: int) -> tuple[object,
     params = arena_params(scenario, phase)
     w = Arena("world", params)
     runs = np.array([run])
-    w.setup(BuildContext(1, scenario.spec.seed, runs, {}, {}, RunStreams(scenario.spec.seed, runs, "world")))
+    w.setup(BuildContext(1, scenario.spec.seed, runs, {}, w.dims({}), RunStreams(scenario.spec.seed, runs, "world")))
     return params, w.layout(0, trial)
 
 
