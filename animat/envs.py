@@ -454,10 +454,10 @@ class ArenaGoalEnv(WorldEnv):
         self.action_space = spaces.Box(-1.0, 1.0, (2,), np.float32)
 
     def sensor_specs(self) -> dict:
-        from .behaviours.sensors import GoalSensor, RangeFinder
+        from .registry import MODULES  # by type name: the engine never imports the module library
 
-        return {"eyes": (RangeFinder, {"angles": self._rays, "range": self._range}),
-                "goal": (GoalSensor, {})}
+        return {"eyes": (MODULES["range_finder"], {"angles": self._rays, "range": self._range}),
+                "goal": (MODULES["goal_sensor"], {})}
 
     def _command(self, action) -> None:
         a = np.asarray(action, np.float64)

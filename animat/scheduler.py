@@ -37,7 +37,14 @@ from .dsl.schema import PhaseSpec
 from .graph import Ref
 from .metrics import Recorder
 from .module import BuildContext, StepContext
+from .rundir import Checkpoint
 from .seeds import RunStreams
+
+GUARD_EVERY = 64  # ticks between two looks for NaN/inf in the output ports
+
+
+class NonFiniteError(RuntimeError):
+    """A port became NaN or inf: the message names the module, port, run and tick."""
 
 
 @dataclass
@@ -64,7 +71,8 @@ class Simulation:
         self.world.setup(BuildContext(B, seed, self.runs, {}, self.world.dims({}),
                                       RunStreams(seed, self.runs, "world")))
         self.modules = {}
-        view = self.world.view() if hasattr(self.world, "view") else None  # what sensors may see (DESIGN §5)
+        # what sensors may see (docs/architecture.md, "The world contract")
+        view = self.world.view() if "view" in self.world.capabilities else None
         for name in graph.order:
             mod = scenario.module_classes[name](name, scenario.module_params[name])
             mod.setup(BuildContext(B, seed, self.runs, graph.in_shapes[name], graph.dims[name],
@@ -108,6 +116,10 @@ class Simulation:
         self.streaks = [z() for _ in range(max((len(p.stops) for p in self.phases), default=0))]
         self.interrupt = False
         self.progress = None  # callable(trials_done_delta, ticks_delta) or None
+        self.failure: str | None = None  # why the run stopped: a port became NaN or inf
+        self._guarded = [(cname, port, arr) for cname, comp in {"world": self.world, **self.modules}.items()
+                         for port, arr in comp.out.items()
+                         if arr.dtype.kind in "fc" and getattr(getattr(comp, "outputs", {}).get(port), "finite", True)]
 
     def port_array(self, ref: Ref) -> np.ndarray:
         src = self.world.out[ref.port] if ref.module == "world" else self.modules[ref.module].out[ref.port]
@@ -121,7 +133,10 @@ class Simulation:
     # ------------------------------------------------------------------ running
 
     def run(self) -> bool:
-        """Run (or continue) every phase; False when interrupted at a tick boundary."""
+        """Run (or continue) every phase; False when interrupted at a tick boundary, or stopped by
+        the NaN/inf guard (then ``failure`` says why)."""
+        if self.failure is not None:
+            return False
         while self.phase < len(self.phases):
             if not self.in_phase:
                 self._start_phase()
@@ -167,6 +182,7 @@ class Simulation:
         progress, ticks0 = self.progress, self.ticks
         ended, advance = np.zeros(self.B, bool), np.zeros(self.B, bool)
         cut = world.out.get("truncated")  # a world's own time limit (Gymnasium's truncated)
+        check_at = self.ticks + GUARD_EVERY
         while active.any():
             for step, x in plan:
                 step(x, ctx)
@@ -192,6 +208,10 @@ class Simulation:
             for flag, count in events:
                 count += advance & flag
             self.ticks += 1
+            if self.ticks >= check_at:
+                check_at = self.ticks + GUARD_EVERY
+                if not self._finite():
+                    return False
             if self.interrupt:
                 return False
             if progress is not None and self.ticks - ticks0 >= 200:
@@ -199,6 +219,28 @@ class Simulation:
                 ticks0 = self.ticks
         if progress is not None:
             progress(0, self.ticks - ticks0)
+        return self._finite()
+
+    def _finite(self) -> bool:
+        """The NaN/inf guard: every float output port (but those declared ``finite=False``) holds
+        finite numbers; otherwise ``failure`` says which module, port, run and tick, and the run stops.
+        A sum is one pass in C; only a non-finite sum (or an overflow) looks at the elements."""
+        for cname, port, arr in self._guarded:
+            total = arr.sum()
+            if total - total == 0:  # finite (inf - inf and nan - nan are nan)
+                continue
+            bad = ~np.isfinite(arr.reshape(self.B, -1)).all(axis=1) if arr.ndim else None
+            if bad is None or not bad.any():
+                continue  # the sum overflowed; every value is finite
+            row = int(np.flatnonzero(bad)[0])
+            value = arr.reshape(self.B, -1)[row]
+            what = "NaN" if np.isnan(value).any() else "inf"
+            phase = self.phases[self.phase]
+            self.failure = (f"{what} in {cname}.{port} of run {int(self.runs[row])} at tick {self.ticks} (phase "
+                            f"{phase.name}, trial {int(self.ctx.trial[row]) + 1}); output ports are checked every "
+                            f"{GUARD_EVERY} ticks and at the end of each phase, so it appeared after tick "
+                            f"{max(self.ticks - GUARD_EVERY, 0)}")
+            return False
         return True
 
     def _end_trials(self, ended: np.ndarray, ph: Phase) -> None:
@@ -244,53 +286,61 @@ class Simulation:
 
     # ------------------------------------------------------------------ checkpoints
 
-    def state_dict(self) -> dict[str, np.ndarray]:
+    def state_dict(self) -> Checkpoint:
         """Everything needed to continue exactly: components, streams, buffers, counters, records."""
-        out: dict[str, np.ndarray] = {}
+        ck = Checkpoint()
         comps = {"world": self.world, **self.modules}
         for cname, comp in comps.items():
-            for k, v in comp.state_dict().items():
-                out[f"{cname}/state/{k}"] = v
-            for k, v in comp.out.items():
-                out[f"{cname}/out/{k}"] = v.copy()
-            for k, v in self._rngs[cname].state_dict().items():
-                out[f"{cname}/rng/{k}"] = v
+            ck.put_component(cname, "state", comp.state_dict())
+            ck.put_component(cname, "out", comp.out, copy=True)
+            ck.put_component(cname, "rng", self._rngs[cname].state_dict())
         for i, buf in enumerate(self.prev.values()):
-            out[f"prev/{i}"] = buf.copy()
+            ck.put("prev", i, buf.copy())
         for k in ("trial_in_phase", "steps", "ret", "truncated"):
-            out[f"sched/{k}"] = getattr(self, k).copy()
-        out["sched/active"] = self.ctx.active.copy()
-        out["sched/t"], out["sched/trial"] = self.ctx.t.copy(), self.ctx.trial.copy()
-        out["sched/counters"] = np.array([self.phase, int(self.in_phase), self.ticks])
+            ck.put("sched", k, getattr(self, k).copy())
+        ck.put("sched", "active", self.ctx.active.copy())
+        ck.put("sched", "t", self.ctx.t.copy())
+        ck.put("sched", "trial", self.ctx.trial.copy())
+        ck.put("sched", "counters", np.array([self.phase, int(self.in_phase), self.ticks]))
         for e, c in self.events.items():
-            out[f"events/{e}"] = c.copy()
+            ck.put("events", e, c.copy())
         for i, s in enumerate(self.streaks):
-            out[f"streak/{i}"] = s.copy()
-        out.update({f"rec/{k}": v for k, v in self.recorder.state_dict().items()})
-        return out
+            ck.put("streak", i, s.copy())
+        for k, v in self.recorder.state_dict().items():
+            ck.put("rec", k, v)
+        return ck
 
-    def load_state_dict(self, d: dict[str, np.ndarray]) -> None:
-        phase, in_phase, _ = (int(v) for v in d["sched/counters"])
+    def load_state_dict(self, ck: Checkpoint | dict[str, np.ndarray]) -> None:
+        if not isinstance(ck, Checkpoint):
+            ck = Checkpoint(ck)
+        phase, in_phase, _ = (int(v) for v in ck.item("sched", "counters"))
         if in_phase:  # the phase's world params first, so that loaded state is not reset by them
             ph = self.phases[phase]
             self.world.configure(ph.world_params)
             self.ctx.learn, self.ctx.deterministic = ph.learn, ph.deterministic
-        comps = {"world": self.world, **self.modules}
-        for cname, comp in comps.items():
-            comp.load_state_dict({k.split("/", 2)[2]: d[k] for k in d if k.startswith(f"{cname}/state/")})
-            for k, v in comp.out.items():
-                v[...] = d[f"{cname}/out/{k}"]
-            self._rngs[cname].load_state_dict({k.split("/", 2)[2]: d[k] for k in d if k.startswith(f"{cname}/rng/")})
-        for i, buf in enumerate(self.prev.values()):
-            buf[...] = d[f"prev/{i}"]
+        self.load_components(ck)
+        for cname in ("world", *self.modules):
+            self._rngs[cname].load_state_dict(ck.component(cname, "rng"))
         for k in ("trial_in_phase", "steps", "ret", "truncated"):
-            getattr(self, k)[...] = d[f"sched/{k}"]
-        self.ctx.active[...] = d["sched/active"]
-        self.ctx.t[...], self.ctx.trial[...] = d["sched/t"], d["sched/trial"]
-        self.phase, in_phase, self.ticks = (int(v) for v in d["sched/counters"])
+            getattr(self, k)[...] = ck.item("sched", k)
+        self.ctx.active[...] = ck.item("sched", "active")
+        self.ctx.t[...], self.ctx.trial[...] = ck.item("sched", "t"), ck.item("sched", "trial")
+        self.phase, in_phase, self.ticks = (int(v) for v in ck.item("sched", "counters"))
         self.in_phase = bool(in_phase)
         for e, c in self.events.items():
-            c[...] = d[f"events/{e}"]
+            c[...] = ck.item("events", e)
         for i, s in enumerate(self.streaks):
-            s[...] = d[f"streak/{i}"]
-        self.recorder.load_state_dict({k[4:]: v for k, v in d.items() if k.startswith("rec/")})
+            s[...] = ck.item("streak", i)
+        self.recorder.load_state_dict(ck.group("rec"))
+
+    def load_components(self, ck: Checkpoint, partial: bool = False) -> None:
+        """Components' state and outputs and the ``prev()`` buffers from ``ck`` (``partial``: those it has)."""
+        comps = {"world": self.world, **self.modules}
+        for cname, comp in comps.items():
+            comp.load_state_dict(ck.component(cname, "state"))
+            for k, v in comp.out.items():
+                if not partial or ck.has(cname, "out", k):
+                    v[...] = ck.get(cname, "out", k)
+        for i, buf in enumerate(self.prev.values()):
+            if not partial or ck.has_item("prev", i):
+                buf[...] = ck.item("prev", i)

@@ -46,6 +46,15 @@ def closing_text(outcome, quiet: bool) -> None:
     if s["expect"]:
         _verdicts(console, Table, s["expect"])
     if outcome.status not in ("complete", "interrupted"):
+        for f in s.get("failures", []):
+            if f.get("error", "").startswith("NonFiniteError: "):  # the NaN/inf guard: say where, no traceback
+                import typer
+
+                from animat.rundir import RunDir
+
+                why = f["error"][len("NonFiniteError: "):]
+                typer.echo(f"failed: {why}; the state at that tick is in {RunDir(outcome.path).checkpoint(f['job'])}",
+                           err=True)
         console.print(f"status: {outcome.status} (see {outcome.path / 'summary.json'})")
     console.print(f"results: {outcome.path}" if not quiet else str(outcome.path))
 

@@ -1,6 +1,7 @@
 """``animat``: run, validate and inspect scenarios.
 
-Exit codes: 0 ok, 1 an ``expect`` failed, 2 invalid input, 130 interrupted.
+Exit codes: 0 ok, 1 an ``expect`` failed or the run failed (a job raised, or a port became NaN/inf),
+2 invalid input, 130 interrupted.
 Heavy imports (numpy, matplotlib) happen inside the commands so ``--help`` is fast.
 """
 
@@ -12,15 +13,19 @@ from pathlib import Path
 
 import typer
 
-from animat.cli import explain, fuzzy
+from animat.cli import explain, fuzzy, tune
+from animat.cli.common import fail, load, open_run_dir, stop
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
                   help="Modular adaptive agents in YAML: run the experiments of Prescott (1993) and your own.")
 
 app.add_typer(fuzzy.app, name="fuzzy")  # animat fuzzy check | plot | extract (cli/fuzzy.py)
 app.command()(explain.explain)  # animat explain FILE [--run DIR --trial K --tick T] (cli/explain.py)
+app.command(name="tune")(tune.tune)  # animat tune FILE [--variants A B ...] (cli/tune.py)
 
 SET_HELP = "Override a value: path.to.key=value (repeatable)."
+BACKEND_HELP = "Where jobs run: local (processes on this machine) or ray (docs/scaling.md)."
+ADDRESS_HELP = "With --backend ray: the cluster to join (HOST:PORT from `ray start --head`); default: a local Ray."
 
 
 def _version(value: bool) -> None:
@@ -37,33 +42,14 @@ def _root(version: bool = typer.Option(False, "--version", is_eager=True, callba
     """Modular adaptive agents in YAML: run the experiments of Prescott (1993) and your own."""
 
 
-def _fail(exc) -> None:
-    """Print located problems to stderr and exit 2 (no traceback)."""
-    typer.echo(str(exc), err=True)
-    n = len(getattr(exc, "problems", [])) or 1
-    typer.echo(f"{n} problem{'s' if n != 1 else ''} found", err=True)
-    raise typer.Exit(2)
+# the helpers every command shares live in cli/common.py (a command module imports them from there)
+_fail, _load, _open_run_dir, _stop = fail, load, open_run_dir, stop
 
 
-def _load(file: Path, sets: list[str], quick: bool):
-    from animat.dsl import ScenarioError, load_scenario
+def _text(file: Path) -> str:
+    from animat.dsl.loader import read_file
 
-    try:
-        return load_scenario(str(file), sets or [], quick=quick)
-    except ScenarioError as exc:
-        _fail(exc)
-
-
-def _load_source(source: dict):
-    """The scenario a run directory was made from (its saved text, --set values and --quick)."""
-    from animat.dsl import ScenarioError
-    from animat.dsl.loader import load_text
-    from animat.dsl.validate import prepare
-
-    try:
-        return prepare(load_text(source["text"], source["file"]), source["sets"], source["quick"])
-    except ScenarioError as exc:
-        _fail(exc)
+    return read_file(str(file))  # already read and validated by _load: it cannot fail here
 
 
 def _grid_sets(grid: list[str]) -> list[str]:
@@ -79,23 +65,57 @@ def _grid_sets(grid: list[str]) -> list[str]:
     return out
 
 
+def _backend(name: str, address: str | None, workers: int | None):
+    """The backend of ``--backend``/``--address``/``--workers``; exit 2 when it cannot start."""
+    from animat.backends import BackendError, make_backend
+
+    try:
+        return make_backend(name, address, workers)
+    except BackendError as exc:
+        _stop(str(exc))
+
+
 def _execute(scenario, source: dict, out_dir: Path | None, resume: Path | None, workers, batch,
-             quiet: bool, figures: bool) -> None:
+             quiet: bool, figures: bool, backend: str = "local", address: str | None = None) -> None:
+    from animat.backends import BackendError
+    from animat.rundir import RunDir, RunDirError
     from animat.runs import new_run_dir, run_scenario
 
+    if resume is not None:
+        try:  # a directory another process is running is refused before anything else is said of it
+            RunDir(resume).lock().unlock()
+        except RunDirError as exc:
+            _stop(str(exc))
     if resume is not None and _finished(resume):
         typer.echo(f"{resume}: already complete; nothing to resume (results: {resume / 'summary.json'})")
         raise typer.Exit(0)
-    out = resume if resume else new_run_dir(scenario, out_dir or Path("runs"))
-    if not quiet:
-        typer.echo(f"{scenario.name}: {scenario.spec.about}".rstrip(": "))
-        typer.echo(f"run directory: {out}")
-    outcome = run_scenario(scenario, source, out, workers=workers, batch=batch, progress=not quiet,
-                           figures=figures)
+    engine = _backend(backend, address, workers)
+    try:
+        out = resume if resume else new_run_dir(scenario, out_dir or Path("runs"))
+        if not quiet:
+            typer.echo(f"{scenario.name}: {scenario.spec.about}".rstrip(": "))
+            typer.echo(f"run directory: {out}")
+        outcome = run_scenario(scenario, source, out, workers=workers, batch=batch, progress=not quiet,
+                               figures=figures, backend=engine)
+    except (RunDirError, BackendError) as exc:
+        _stop(str(exc))
+    finally:
+        engine.close()
     from animat.cli.closing import closing_text
 
     closing_text(outcome, quiet)
+    _failures(outcome)
     raise typer.Exit(outcome.exit_code)
+
+
+def _failures(outcome) -> None:
+    """Each job that raised, on stderr: its cell, the module it came from, the error."""
+    s = outcome.summary
+    for f in s.get("failures", []):
+        where = f" in module '{f['module']}' ({f['type']})" if f.get("module") else ""
+        cell = f" (cell {f['cell']})" if s["cells"] else ""
+        typer.echo(f"job {f['job']}{cell} failed{where}: {f['error']} — traceback in {outcome.path}/summary.json",
+                   err=True)
 
 
 def _finished(run_dir: Path) -> bool:
@@ -133,6 +153,8 @@ def run(
                                        "started: no FILE, --set, --quick or --out)."),
     workers: int | None = typer.Option(None, "--workers", min=1, help="Worker processes for sweeps."),
     batch: int | None = typer.Option(None, "--batch", min=1, help="Runs per batch (default: all)."),
+    backend: str = typer.Option("local", "--backend", help=BACKEND_HELP),
+    address: str | None = typer.Option(None, "--address", help=ADDRESS_HELP),
     quick: bool = typer.Option(False, "--quick", help="Apply the scenario's quick: overrides."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar or metrics table: print the run "
                                "directory (and the expect verdicts)."),
@@ -144,13 +166,7 @@ def run(
     if view:
         _view(file, set_, quick)
     if resume is not None:
-        from animat.runs import resume_source
-
-        try:
-            source = resume_source(resume)
-        except OSError as exc:
-            typer.echo(f"{resume}: not a run directory ({exc.strerror})", err=True)
-            raise typer.Exit(2) from None
+        _, source, scenario = _open_run_dir(resume)
         why = _resume_conflicts(file, set_, quick, out, batch, source.get("batch"))
         if why:
             for w in why:
@@ -158,14 +174,14 @@ def run(
             typer.echo("--resume continues a run as it was started (it honours --workers, --quiet and "
                        "--no-figures); to change the scenario, start a new run", err=True)
             raise typer.Exit(2)
-        scenario = _load_source(source)
-        _execute(scenario, source, None, resume, workers, source.get("batch") or batch, quiet, not no_figures)
+        _execute(scenario, source, None, resume, workers, source.get("batch") or batch, quiet, not no_figures,
+                 backend, address)
     if file is None:
         typer.echo("give a scenario file (or --resume DIR)", err=True)
         raise typer.Exit(2)
     scenario = _load(file, set_, quick)
-    source = {"file": str(file), "text": file.read_text(), "sets": set_, "quick": quick}
-    _execute(scenario, source, out, None, workers, batch, quiet, not no_figures)
+    source = {"file": str(file), "text": _text(file), "sets": set_, "quick": quick}
+    _execute(scenario, source, out, None, workers, batch, quiet, not no_figures, backend, address)
 
 
 def _view(file: Path | None, sets: list[str], quick: bool) -> None:
@@ -196,18 +212,18 @@ def replay(
 ) -> None:
     """Render a recorded arena trial as an animation, headless (matplotlib)."""
     from animat.plots.arena import replay as render
-    from animat.runs import load_npz, resume_source
+    from animat.rundir import RunDirError, load_npz
 
+    rd, source, scenario = _open_run_dir(run_dir, "a run directory with probes.npz")
     try:
-        source = resume_source(run_dir)
-        probes = load_npz(run_dir / "probes.npz")
+        probes = load_npz(rd.probes_npz)
     except OSError as exc:
-        typer.echo(f"{run_dir}: not a run directory with probes.npz ({exc.strerror})", err=True)
-        raise typer.Exit(2) from None
-    scenario = _load_source(source)
-    if scenario.world_cls.type_name != "arena":
-        typer.echo(f"{run_dir}: replay draws an arena world; this run's world is "
-                   f"'{scenario.world_cls.type_name}'", err=True)
+        _stop(f"{run_dir}: not a run directory with probes.npz ({exc.strerror})")
+    except RunDirError as exc:
+        _stop(str(exc))
+    if "trajectories" not in scenario.world_cls.capabilities:
+        typer.echo(f"{run_dir}: replay draws a world with the capability 'trajectories' (the arena); this run's "
+                   f"world is '{scenario.world_cls.type_name}'", err=True)
         raise typer.Exit(2)
     phases = [p.name for p in scenario.spec.schedule.phases] or ["main"]
     if phase is not None and phase not in phases:
@@ -247,6 +263,8 @@ def sweep(
     out: Path | None = typer.Option(None, "--out"),
     workers: int | None = typer.Option(None, "--workers", min=1, help="Worker processes (default: cores)."),
     batch: int | None = typer.Option(None, "--batch", min=1),
+    backend: str = typer.Option("local", "--backend", help=BACKEND_HELP),
+    address: str | None = typer.Option(None, "--address", help=ADDRESS_HELP),
     quick: bool = typer.Option(False, "--quick"),
     quiet: bool = typer.Option(False, "--quiet", "-q"),
     no_figures: bool = typer.Option(False, "--no-figures"),
@@ -254,8 +272,8 @@ def sweep(
     """Run a grid of cells (the scenario's sweep: plus --grid), each with its seeds."""
     sets = list(set_) + _grid_sets(grid)
     scenario = _load(file, sets, quick)
-    source = {"file": str(file), "text": file.read_text(), "sets": sets, "quick": quick}
-    _execute(scenario, source, out, None, workers, batch, quiet, not no_figures)
+    source = {"file": str(file), "text": _text(file), "sets": sets, "quick": quick}
+    _execute(scenario, source, out, None, workers, batch, quiet, not no_figures, backend, address)
 
 
 @app.command()
@@ -275,11 +293,10 @@ def validate(
 @app.command()
 def modules() -> None:
     """List the registered module and world types."""
-    from animat.module import MODULES, WORLDS, load_builtins
+    from animat.registry import MODULES, WORLDS
 
-    load_builtins()
     width = shutil.get_terminal_size((100, 24)).columns
-    for title, table in (("worlds", WORLDS), ("modules", MODULES)):
+    for title, table in (("worlds", WORLDS.available()), ("modules", MODULES.available())):
         typer.echo(f"{title}:")
         for name, cls in sorted(table.items()):
             typer.echo(f"  {name:<18} {_summary_line(cls.__doc__, width - 21)}")
@@ -297,13 +314,17 @@ def _summary_line(doc: str | None, width: int) -> str:
 def describe(type_name: str = typer.Argument(..., metavar="TYPE")) -> None:
     """Show a module's or world's params and ports."""
     from animat.dsl.errors import suggest
-    from animat.module import MODULES, WORLDS, load_builtins
+    from animat.registry import MODULES, WORLDS, RegistryError
 
-    load_builtins()
-    cls = MODULES.get(type_name) or WORLDS.get(type_name)
-    if cls is None:
+    table = MODULES if type_name in MODULES else WORLDS
+    if type_name not in table:
         typer.echo(f"unknown type '{type_name}'{suggest(type_name, [*MODULES, *WORLDS])}", err=True)
         raise typer.Exit(2)
+    try:
+        cls = table[type_name]
+    except RegistryError as exc:
+        typer.echo(str(exc), err=True)
+        raise typer.Exit(2) from None
     typer.echo(f"{type_name} — {(cls.__doc__ or '').strip().splitlines()[0] if cls.__doc__ else ''}")
     typer.echo("params:")
     for name, f in cls.Params.model_fields.items():
@@ -362,11 +383,20 @@ def reproduce(
     scenarios_dir: Path = typer.Option(Path("scenarios"), "--scenarios", help="Where the ch*_*.yaml files are."),
     out: Path = typer.Option(Path("runs"), "--out"),
     workers: int | None = typer.Option(None, "--workers", min=1),
+    backend: str = typer.Option("local", "--backend", help=BACKEND_HELP),
+    address: str | None = typer.Option(None, "--address", help=ADDRESS_HELP),
 ) -> None:
     """Run the thesis scenarios and print the thesis's number, ours, and the verdict."""
+    from animat.backends import BackendError
     from animat.reproduce import reproduce_table
 
-    code = reproduce_table(scenarios_dir, chapter, quick, out, workers)
+    engine = _backend(backend, address, workers)
+    try:
+        code = reproduce_table(scenarios_dir, chapter, quick, out, workers, backend=engine)
+    except BackendError as exc:
+        _stop(str(exc))
+    finally:
+        engine.close()
     raise typer.Exit(code)
 
 

@@ -9,7 +9,9 @@ from __future__ import annotations
 import re
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
+from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
+
+from .tune import TuneSpec
 
 
 class Strict(BaseModel):
@@ -76,7 +78,8 @@ class ScheduleSpec(Strict):
 
 
 BUILTIN_METRICS = ("trial_steps", "trial_return", "trials")
-Summary = Literal["mean", "last", "first", "sum", "min", "max", "count", "trials_to", "steps_to"]
+Summary = Literal["mean", "last", "first", "sum", "min", "max", "count", "trials_to", "steps_to",
+                  "median", "nanmean", "nanmedian", "nanmax"]  # nan…: over the trials whose value is not NaN
 
 
 class MetricSpec(Strict):
@@ -150,7 +153,7 @@ class ExpectSpec(Strict):
 
 
 def _expect(v: Any) -> Any:
-    """Accept DESIGN's mapping form ``{metric: {mean: ">= 0.9"}}`` beside the list form."""
+    """Accept the mapping form ``{metric: {mean: ">= 0.9"}}`` beside the list form."""
     if isinstance(v, dict):
         out = []
         for metric, rules in v.items():
@@ -255,6 +258,13 @@ class FigureSpec(Strict):
 
 
 NAME = r"^[A-Za-z0-9][A-Za-z0-9_.-]*$"
+PACKAGE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+
+
+def _plugin(v: str) -> str:
+    if not PACKAGE.match(v):
+        raise ValueError("expected a top-level package name (an identifier such as my_animat_modules)")
+    return v
 
 
 class ScenarioSpec(Strict):
@@ -270,7 +280,10 @@ class ScenarioSpec(Strict):
     metrics: list[Annotated[MetricSpec, BeforeValidator(_metric)]] = Field(default_factory=list)
     expect: Annotated[list[ExpectSpec], BeforeValidator(_expect)] = Field(default_factory=list)
     sweep: dict[str, list[Any]] = Field(default_factory=dict, description="param path -> values (a grid)")
-    plugins: list[str] = Field(default_factory=list, description="packages whose modules may be named")
+    plugins: list[Annotated[str, AfterValidator(_plugin)]] = Field(
+        default_factory=list, description="top-level packages whose classes may be named as package.module:Class")
     record: list[Annotated[RecordSpec, BeforeValidator(_record)]] = Field(default_factory=list)
     figures: list[FigureSpec] = Field(default_factory=list)
     quick: dict[str, Any] = Field(default_factory=dict, description="overrides for --quick runs")
+    tune: TuneSpec | None = Field(None, description="animat tune: a search space, objective and budget "
+                                  "(docs/tuning.md); animat run ignores it")

@@ -1,10 +1,10 @@
-"""Gaussian action unit with learned mean and standard deviation (Williams 1992; thesis 3.2, FACTS.md ch. 3).
+"""Gaussian action unit with learned mean and standard deviation (Williams 1992; thesis 3.2, docs/literature.md ch. 3).
 
 Williams (1992, Machine Learning 8:229–256) gives, for an action y drawn from a
 Gaussian N(μ, σ²), the REINFORCE eligibilities ∂ln π/∂μ = (y − μ)/σ² and
 ∂ln π/∂σ = ((y − μ)² − σ²)/σ³. Scaled by σ² (his recommended step sizes
 α ∝ σ²) they give the rules the thesis uses for adaptive exploration
-(section 3.2, fig. 3.6; FACTS.md chapter 3)
+(section 3.2, fig. 3.6; docs/literature.md chapter 3)
 
     Δμ = α_μ (e − b) (y − μ)
     Δσ = α_σ (e − b) ((y − μ)² − σ²) / σ
@@ -167,7 +167,10 @@ class GaussianActor(Module):
         if p.sigma.learn:
             np.multiply(self.trace_sigma, (self._rate(self._lr_sigma, ctx) * err)[:, None, None], out=self._dw)
             self.s += self._dw
-            np.clip(self.s, p.sigma.min, p.sigma.max, out=self.s, where=live[:, None, None])
+            if live.all():  # a plain clip: where= costs several times more
+                np.clip(self.s, p.sigma.min, p.sigma.max, out=self.s)
+            else:
+                np.clip(self.s, p.sigma.min, p.sigma.max, out=self.s, where=live[:, None, None])
 
     def step(self, x, ctx):
         phi, p, out, active = x["features"], self.params, self.out, ctx.active
@@ -184,9 +187,13 @@ class GaussianActor(Module):
             np.multiply(self.rng.normal(p.actions, mask=active), sig, out=y)  # rows outside active draw nothing
             y += mu
         rows = active[:, None]
-        np.copyto(out["mu"], mu, where=rows)
-        np.copyto(out["sigma"], sig, where=rows)
-        np.copyto(out["action"], y, where=rows)
+        every = bool(active.all())  # then plain in-place operations: where= costs several times more
+        if every:
+            out["mu"][...], out["sigma"][...], out["action"][...] = mu, sig, y
+        else:
+            np.copyto(out["mu"], mu, where=rows)
+            np.copyto(out["sigma"], sig, where=rows)
+            np.copyto(out["action"], y, where=rows)
         # eligibilities of y(t), accumulated into the traces of the active rows
         d = np.subtract(y, mu, out=self._d)  # y − μ
         g = np.multiply(d, d, out=self._g)
@@ -194,12 +201,19 @@ class GaussianActor(Module):
         g /= sig  # ((y − μ)² − σ²)/σ
         cube = active[:, None, None]
         for trace, coef in ((self.trace_mu, d), (self.trace_sigma, g)):
-            np.multiply(trace, p.trace, out=trace, where=cube)
             np.multiply(coef[:, :, None], phi[:, None, :], out=self._dw)
-            np.add(trace, self._dw, out=trace, where=cube)
+            if every:
+                trace *= p.trace
+                trace += self._dw
+            else:
+                np.multiply(trace, p.trace, out=trace, where=cube)
+                np.add(trace, self._dw, out=trace, where=cube)
         # credit = Σ_a W[a, :] (y_a − μ_a)/σ_a²
         d /= sig * sig
-        np.einsum("ban,ba->bn", self.w, d, out=self._credit)
-        np.copyto(out["credit"], self._credit, where=rows)
+        if every:
+            np.einsum("ban,ba->bn", self.w, d, out=out["credit"])
+        else:
+            np.einsum("ban,ba->bn", self.w, d, out=self._credit)
+            np.copyto(out["credit"], self._credit, where=rows)
         self.has_prev |= active
         return out

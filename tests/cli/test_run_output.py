@@ -192,12 +192,12 @@ def test_version():
 
 
 def test_modules_never_cut_a_word():
-    from animat.module import MODULES, WORLDS, load_builtins
+    from animat.registry import MODULES, WORLDS
 
-    load_builtins()
     res = runner.invoke(app, ["modules"])
     assert res.exit_code == 0
-    docs = {n: " ".join((c.__doc__ or "").strip().split("\n\n")[0].split()) for n, c in {**MODULES, **WORLDS}.items()}
+    types = {**MODULES.available(), **WORLDS.available()}
+    docs = {n: " ".join((c.__doc__ or "").strip().split("\n\n")[0].split()) for n, c in types.items()}
     lines = [ln for ln in res.output.splitlines() if ln.startswith("  ")]
     assert len(lines) == len(docs)
     for ln in lines:
