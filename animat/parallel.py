@@ -27,6 +27,7 @@ def run_jobs(scenario, jobs: list[Job], out: Path, workers: int | None = None, s
     tasks = [Task(scenario.doc, job, Path(out)) for job in jobs]
     with _Progress(show, _total_trials(scenario, jobs), scenario.name) as bar, Interrupts() as holder:
         results: list[Result] = backend.run(tasks, bar.advance, holder)
+        bar.stopped = holder["interrupt"] or any(r.status == "interrupted" for r in results)
     failed = {r.task.job.index: r.error for r in results if r.status == "failed"}
     stopped = holder["interrupt"] or any(r.status == "interrupted" for r in results)
     return ("interrupted" if stopped else "complete"), failed
@@ -44,6 +45,7 @@ class _Progress:
     def __init__(self, show: bool, total: int, name: str):
         self.show, self.total, self.name = show, total, name
         self.ticks = 0
+        self.stopped = False  # interrupted: the bar stays where it got to and says so
 
     def __enter__(self):
         if self.show:
@@ -70,6 +72,9 @@ class _Progress:
 
     def __exit__(self, *exc):
         if self.show:
-            self.bar.update(self.task, completed=self.total)
+            if self.stopped:
+                self.bar.update(self.task, description=f"{self.name} (interrupted)")
+            else:  # trials skipped by a stop criterion count as done
+                self.bar.update(self.task, completed=self.total)
             self.bar.__exit__(*exc)
         return False

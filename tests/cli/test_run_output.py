@@ -2,6 +2,7 @@
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -48,7 +49,7 @@ def test_ctrl_c_says_interrupted_first_judges_nothing_and_exits_promptly(tmp_pat
     out = tmp_path / "runs"
     args = ["run", str(REPEATED), "--out", str(out), "--workers", "1", "--set", "runs=10"]
     proc = subprocess.Popen([sys.executable, "-m", "animat.cli.main", *args], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True, env={**os.environ, "COLUMNS": "200"})
     deadline = time.time() + 60
     while time.time() < deadline and not list(out.glob("*/*/run.json")):
         time.sleep(0.05)
@@ -59,6 +60,10 @@ def test_ctrl_c_says_interrupted_first_judges_nothing_and_exits_promptly(tmp_pat
     waited = time.time() - t0
     assert proc.returncode == 130, stderr
     lines = stdout.splitlines()
+    bar = next(ln for ln in lines if re.search(r"\d+/\d+ trials", ln))
+    assert "(interrupted)" in bar  # the progress bar stays where it stopped, not filled up
+    done, total = (int(x) for x in re.search(r"(\d+)/(\d+)", bar).groups())
+    assert 0 < done < total
     first = next(i for i, ln in enumerate(lines) if ln.startswith("interrupted"))
     assert lines[first].startswith("interrupted after ") and "the numbers below are partial and no claim is judged" \
         in lines[first]
