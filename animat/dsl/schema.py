@@ -186,10 +186,11 @@ class FigureSpec(Strict):
     """A figure: learning_curve (a per-trial metric with seed bands), sweep (a metric along a sweep
     axis), bars (a vector metric's components against reference values), probe_curve (recorded
     ports over trials), maze_policy (preferred moves and values of a grid maze, from probes),
-    trajectories (recorded robot poses over the arena drawing)."""
+    trajectories (recorded robot poses over the arena drawing), error_by_chain (a per-trial error metric's
+    quartiles at each value of the per-trial metric named by x, e.g. a way-finder's chain length)."""
 
     kind: Literal["learning_curve", "sweep", "bars", "probe_curve", "maze_policy", "receptive_fields",
-                  "output_map", "response_map", "metric_series", "trajectories"]
+                  "output_map", "response_map", "metric_series", "trajectories", "error_by_chain"]
     metric: str | None = None
     reference: list[float] = Field(default_factory=list, description="bars: the predicted values")
     ports: list[str] = Field(default_factory=list, description="probe_curve: recorded ports to draw")
@@ -206,7 +207,8 @@ class FigureSpec(Strict):
     at: list[int] = Field(default_factory=list, description="receptive_fields: trials to draw (default: the last); "
                           "trajectories: trials, 0-based (default: the first and last recorded)")
     phase: str | None = Field(None, description="output_map, receptive_fields: only probes of this phase")
-    x: str | None = Field(None, description="sweep param on the x axis (kind: sweep)")
+    x: str | None = Field(None, description="sweep param on the x axis (kind: sweep); error_by_chain: the "
+                          "per-trial metric that groups the error (a chain length)")
     series: str | None = Field(None, description="sweep param drawn as one line per value")
     best_over: list[str] = Field(default_factory=list)
     best: Literal["min", "max"] = "min"
@@ -238,7 +240,7 @@ class FigureSpec(Strict):
                 "probe_curve": ["ports"], "maze_policy": ["policy", "values"],
                 "receptive_fields": ["centres", "info"], "output_map": ["points", "output"],
                 "response_map": ["input", "dims", "ranges", "output"], "metric_series": ["metrics", "xs"],
-                "trajectories": ["points"]}[self.kind]
+                "trajectories": ["points"], "error_by_chain": ["metric", "x"]}[self.kind]
         missing = [k for k in need if not getattr(self, k)]
         if missing:
             raise ValueError(f"a {self.kind} figure needs {' and '.join(missing)}")

@@ -311,7 +311,9 @@ def _check_refs(spec: ScenarioSpec, graph: Graph, world_cls, doc: Document, axes
                 f.kind == "bars" and any(n.startswith(f.metric + "[") for n in metric_names)):
             hint = suggest(f.metric, metric_names)
             problems.append(doc.problem(path + ("metric",), f"unknown metric '{f.metric}'{hint}"))
-        for key in [k for k in (f.x, f.series, *f.best_over) if k]:
+        if f.kind == "error_by_chain" and f.x not in metric_names:  # its x is a per-trial metric
+            problems.append(doc.problem(path + ("x",), f"unknown metric '{f.x}'{suggest(f.x, metric_names)}"))
+        for key in [k for k in (None if f.kind == "error_by_chain" else f.x, f.series, *f.best_over) if k]:
             if key not in axes:
                 problems.append(doc.problem(path, f"'{key}' is not a sweep axis{suggest(key, axes)}"))
         named = [(k, getattr(f, k)) for k in ("policy", "values", "centres", "info", "weights", "points", "output")

@@ -38,12 +38,13 @@ def _draw(scenario, merged: dict, summary: dict, probes: dict, f, path: Path) ->
     from .fields import output_map, receptive_fields
     from .maze import maze_policy
     from .response import response_map
+    from .wayfinding import error_by_chain
 
     # each kind draws from what it needs: the per-trial table, the summary, the probes, or the run dir
     data = {"learning_curve": (learning_curve, merged), "sweep": (sweep_curve, summary), "bars": (bars, summary),
             "metric_series": (metric_series, summary), "probe_curve": (probe_curve, probes),
             "maze_policy": (maze_policy, probes), "receptive_fields": (receptive_fields, probes),
             "output_map": (output_map, probes), "trajectories": (trajectories, probes),
-            "response_map": (response_map, path.parent.parent)}
+            "response_map": (response_map, path.parent.parent), "error_by_chain": (error_by_chain, merged)}
     draw, source = data[f.kind]
     draw(scenario, source, f, path)

@@ -81,6 +81,8 @@ class LandmarkFramesParams(Params):
                             "the target")
     min_shape: float = Field(0.1, gt=0.0, le=0.866, description="refuse a frame whose shape |det|/s² is below "
                              "this (collinear: 0, equilateral: 0.866)")
+    max_beta: float = Field(3.0, gt=0.0, description="refuse a β-unit whose ‖β‖₂ exceeds this: it would amplify "
+                            "the frame's errors that many times (a target far outside a small frame)")
     choose: Literal["smallest_beta", "random", "weighted"] = Field(
         "smallest_beta", description="how estimates of one target at one chain length are combined")
     goal: int = Field(0, ge=0, description="the place the outputs locate")
@@ -221,11 +223,14 @@ class LandmarkFrames(Module):
             P = pos[list(t)]
             if frame_shape(P) < p.min_shape:
                 continue
+            beta = beta_of(P, at)
+            if float(np.sqrt(beta @ beta)) > p.max_beta:
+                continue
             free = np.flatnonzero(~alive)
             u = int(free[0])  # capacity per_target × targets: a free unit always exists
             self.unit_frame[b, u] = frame
             self.unit_target[b, u] = target
-            self.unit_beta[b, u] = beta_of(P, at)
+            self.unit_beta[b, u] = beta
             self.unit_n[b, u] = 1.0
             alive[u] = True
             return
