@@ -77,13 +77,22 @@ class Simulation:
             mod = scenario.module_classes[name](name, scenario.module_params[name])
             mod.setup(BuildContext(B, seed, self.runs, graph.in_shapes[name], graph.dims[name],
                                    RunStreams(seed, self.runs, f"module:{name}"), view))
+            if name in scenario.preload:  # load: another run's learned state (animat/preload.py)
+                from .preload import apply
+
+                apply(mod, scenario.preload[name], self.runs)
             self.modules[name] = mod
         self._rngs = {"world": self.world.rng, **{n: m.rng for n, m in self.modules.items()}}
         # only modules that override a hook are called for it
         from .module import Module
 
         self._resets = [m.reset for m in self.modules.values() if type(m).reset is not Module.reset]
-        self._end_trial_hooks = [m.end_trial for m in self.modules.values()
+        self.ctx = StepContext(True, False, np.zeros(B, bool), np.zeros(B, np.int64), np.zeros(B, np.int64))
+        # a frozen module sees the same rows and counters, with learning always off
+        self.frozen_ctx = StepContext(False, False, self.ctx.active, self.ctx.t, self.ctx.trial)
+        frozen = {n for n, m in spec.agent.modules.items() if m.frozen}
+        self._ctx_of = {n: (self.frozen_ctx if n in frozen else self.ctx) for n in self.modules}
+        self._end_trial_hooks = [(m.end_trial, self._ctx_of[n]) for n, m in self.modules.items()
                                  if type(m).end_trial is not Module.end_trial]
 
         # wiring: every input is the producer's own output array, or a prev() buffer
@@ -92,7 +101,7 @@ class Simulation:
         self.plan = []
         for name in graph.order:
             x = {port: self.port_array(ref) for port, ref in graph.sources[name].items()}
-            self.plan.append((self.modules[name].step, x))
+            self.plan.append((self.modules[name].step, x, self._ctx_of[name]))
         for cmd, ref in graph.commands.items():
             self.world.cmd[cmd] = self.port_array(ref)
 
@@ -103,7 +112,6 @@ class Simulation:
                   list(spec.schedule.stop) + list(p.stop))
             for i, p in enumerate(phases)
         ]
-        self.ctx = StepContext(True, False, np.zeros(B, bool), np.zeros(B, np.int64), np.zeros(B, np.int64))
         self.recorder = Recorder(scenario, self)
         self._stop_source = {c.name: c.source for c in scenario.metric_columns()}
         self.phase = 0
@@ -150,6 +158,7 @@ class Simulation:
         ph = self.phases[self.phase]
         self.world.configure(ph.world_params)
         self.ctx.learn, self.ctx.deterministic = ph.learn, ph.deterministic
+        self.frozen_ctx.deterministic = ph.deterministic
         everyone = np.ones(self.B, bool)
         self.ctx.active[:] = True
         self.trial_in_phase[:] = 0
@@ -184,8 +193,8 @@ class Simulation:
         cut = world.out.get("truncated")  # a world's own time limit (Gymnasium's truncated)
         check_at = self.ticks + GUARD_EVERY
         while active.any():
-            for step, x in plan:
-                step(x, ctx)
+            for step, x, c in plan:
+                step(x, c)
             for dst, src in prev_pairs:
                 np.copyto(dst, src)
             if tick_records:
@@ -247,8 +256,8 @@ class Simulation:
         ctx = self.ctx
         idx = np.flatnonzero(ended)
         self.truncated[idx] = ~self.world.out["done"][idx]
-        for end_trial in self._end_trial_hooks:
-            end_trial(ended, ctx)
+        for end_trial, hook_ctx in self._end_trial_hooks:
+            end_trial(ended, hook_ctx)
         values = self.recorder.on_trial_end(idx, self.phase)
         self.trial_in_phase[idx] += 1
         ctx.trial[idx] += 1
@@ -318,6 +327,7 @@ class Simulation:
             ph = self.phases[phase]
             self.world.configure(ph.world_params)
             self.ctx.learn, self.ctx.deterministic = ph.learn, ph.deterministic
+            self.frozen_ctx.deterministic = ph.deterministic
         self.load_components(ck)
         for cname in ("world", *self.modules):
             self._rngs[cname].load_state_dict(ck.component(cname, "rng"))

@@ -14,7 +14,7 @@ through ``prev(...)``. One tick:
     c       += α_c δ ē_c,  A += α_A δ ē_A  (with the delayed δ),  c += α_c κ Σ_j (c_i − c_j) e^{−|c_i − c_j|²/2r²}
 
 The engine side is a ``Simulation`` built from the scenario below; a timed tick is the
-inner part of the scheduler's loop (``for step, x in sim.plan: step(x, sim.ctx)`` and the
+inner part of the scheduler's loop (``for step, x, ctx in sim.plan: step(x, ctx)`` and the
 ``prev`` copies), with no world step and no trial ends. Both sides read the same fixed
 random inputs, written once into the world's output buffers, so the world costs nothing
 on either side. The hand side is the same algorithm written directly for this network
@@ -249,10 +249,10 @@ def hand_from(sim: Simulation, p: Params) -> Hand:
 
 def engine_ticks(sim: Simulation, n: int) -> float:
     """Seconds for n engine ticks: the plan, then the prev() copies, as in the scheduler."""
-    plan, ctx, pairs, copyto = sim.plan, sim.ctx, sim.prev_pairs, np.copyto
+    plan, pairs, copyto = sim.plan, sim.prev_pairs, np.copyto
     t0 = cpu()
     for _ in range(n):
-        for step, x in plan:
+        for step, x, ctx in plan:
             step(x, ctx)
         for dst, src in pairs:
             copyto(dst, src)

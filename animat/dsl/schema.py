@@ -28,9 +28,22 @@ class ComponentSpec(BaseModel):
         return dict(self.model_extra or {})
 
 
+class LoadSpec(Strict):
+    """Start a module from the state another run's module ended with (animat/preload.py)."""
+
+    run: str = Field(description="the run directory (relative to the scenario file's folder)")
+    module: str | None = Field(None, description="the module's name there (default: this module's name)")
+    cell: int = Field(0, ge=0, description="the sweep cell of a swept source")
+    from_run: int | None = Field(None, ge=0, description="every run starts from this source run (default: run r "
+                                 "from the source's run r)")
+
+
 class ModuleSpec(ComponentSpec):
     inputs: dict[str, str] = Field(default_factory=dict,
                                    description="port -> module.port | world.output | prev(module.port)")
+    load: LoadSpec | None = Field(None, description="start from another run's learned state: {run: DIR, "
+                                  "module: NAME}")
+    frozen: bool = Field(False, description="never learns, in any phase (a behaviour trained once and reused)")
 
     def params(self) -> dict[str, Any]:
         return dict(self.model_extra or {})

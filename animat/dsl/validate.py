@@ -39,6 +39,7 @@ class Scenario:
     module_params: dict[str, BaseModel]
     graph: Graph
     cells: list[dict[str, Any]] = field(default_factory=list)  # sweep grid: path -> value
+    preload: dict[str, dict] = field(default_factory=dict)  # module -> loaded state (animat/preload.py)
 
     @property
     def name(self) -> str:
@@ -69,6 +70,10 @@ class Scenario:
         for name, spec in self.spec.agent.modules.items():
             data["agent"]["modules"][name] = {"type": spec.type, "inputs": dict(spec.inputs),
                                               **self.module_params[name].model_dump(mode="json")}
+            if spec.load is not None:
+                data["agent"]["modules"][name]["load"] = spec.load.model_dump(mode="json", exclude_none=True)
+            if spec.frozen:
+                data["agent"]["modules"][name]["frozen"] = True
         return data
 
 
@@ -175,10 +180,16 @@ def validate(doc: Document, axes: list[str] | None = None) -> Scenario:
     if graph is not None:
         problems += _check_refs(spec, graph, world_cls, doc, list(spec.sweep) if axes is None else axes)
         problems += size_problems(spec, graph, doc)
+    preload = {}
+    if graph is not None and not problems and any(m.load for m in spec.agent.modules.values()):
+        from ..preload import load_states
+
+        preload, lproblems = load_states(spec, module_classes, module_params, graph, doc)
+        problems += lproblems
     if problems:
         raise ScenarioError(_said_once(problems))
     scenario = Scenario(doc, spec, world_cls, world_params, phase_world_params, module_classes,
-                        module_params, graph)
+                        module_params, graph, preload=preload)
     if spec.sweep:
         scenario.cells = _cells(scenario, doc)
     return scenario

@@ -45,11 +45,11 @@ def evaluate_grid(scenario, run_dir: Path, f) -> tuple[np.ndarray, np.ndarray, n
             arr[...] = 0
     if src.module == "world":
         sim.world.out[src.port][...] = grid
-    for name, (step, x) in zip(scenario.graph.order, sim.plan):
+    for name, (step, x, ctx) in zip(scenario.graph.order, sim.plan):
         if name == src.module:
             sim.modules[name].out[src.port][...] = grid
         elif name in downstream:
-            step(x, sim.ctx)
+            step(x, ctx)
     value = np.asarray(_port(sim, out), dtype=float).reshape(B, -1)[:, f.component]
     return xs, ys, value.reshape(n, n)
 
