@@ -56,6 +56,7 @@ class Phase:
     deterministic: bool
     world_params: object
     stops: list
+    frozen: frozenset = frozenset()  # modules that do not learn in this phase
 
 
 class Simulation:
@@ -88,10 +89,13 @@ class Simulation:
 
         self._resets = [m.reset for m in self.modules.values() if type(m).reset is not Module.reset]
         self.ctx = StepContext(True, False, np.zeros(B, bool), np.zeros(B, np.int64), np.zeros(B, np.int64))
-        # a frozen module sees the same rows and counters, with learning always off
-        self.frozen_ctx = StepContext(False, False, self.ctx.active, self.ctx.t, self.ctx.trial)
-        frozen = {n for n, m in spec.agent.modules.items() if m.frozen}
-        self._ctx_of = {n: (self.frozen_ctx if n in frozen else self.ctx) for n in self.modules}
+        # a module frozen (always, or in some phase) has a context of its own: the same rows and counters,
+        # with its learn flag set at each phase start (_sync_contexts)
+        self._frozen = {n for n, m in spec.agent.modules.items() if m.frozen}
+        sometimes = self._frozen | {n for p in spec.schedule.phases for n in p.frozen}
+        self._own_ctx = {n: StepContext(False, False, self.ctx.active, self.ctx.t, self.ctx.trial)
+                         for n in self.modules if n in sometimes}
+        self._ctx_of = {n: self._own_ctx.get(n, self.ctx) for n in self.modules}
         self._end_trial_hooks = [(m.end_trial, self._ctx_of[n]) for n, m in self.modules.items()
                                  if type(m).end_trial is not Module.end_trial]
 
@@ -109,7 +113,7 @@ class Simulation:
         self.phases = [
             Phase(p.name, p.trials, p.max_steps or spec.schedule.max_steps, p.learn, p.deterministic,
                   (scenario.phase_world_params[i] if spec.schedule.phases else scenario.world_params),
-                  list(spec.schedule.stop) + list(p.stop))
+                  list(spec.schedule.stop) + list(p.stop), frozenset(p.frozen))
             for i, p in enumerate(phases)
         ]
         self.recorder = Recorder(scenario, self)
@@ -157,8 +161,7 @@ class Simulation:
     def _start_phase(self) -> None:
         ph = self.phases[self.phase]
         self.world.configure(ph.world_params)
-        self.ctx.learn, self.ctx.deterministic = ph.learn, ph.deterministic
-        self.frozen_ctx.deterministic = ph.deterministic
+        self._sync_contexts(ph)
         everyone = np.ones(self.B, bool)
         self.ctx.active[:] = True
         self.trial_in_phase[:] = 0
@@ -166,6 +169,13 @@ class Simulation:
             s[:] = 0
         self._reset_rows(everyone)
         self.in_phase = True
+
+    def _sync_contexts(self, ph: Phase) -> None:
+        """The phase's flags into the shared context and every frozen module's own."""
+        self.ctx.learn, self.ctx.deterministic = ph.learn, ph.deterministic
+        for name, c in self._own_ctx.items():
+            c.learn = ph.learn and name not in self._frozen and name not in ph.frozen
+            c.deterministic = ph.deterministic
 
     def _reset_rows(self, mask: np.ndarray) -> None:
         self.world.reset(mask)
@@ -326,8 +336,7 @@ class Simulation:
         if in_phase:  # the phase's world params first, so that loaded state is not reset by them
             ph = self.phases[phase]
             self.world.configure(ph.world_params)
-            self.ctx.learn, self.ctx.deterministic = ph.learn, ph.deterministic
-            self.frozen_ctx.deterministic = ph.deterministic
+            self._sync_contexts(ph)
         self.load_components(ck)
         for cname in ("world", *self.modules):
             self._rngs[cname].load_state_dict(ck.component(cname, "rng"))

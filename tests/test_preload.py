@@ -91,3 +91,25 @@ def test_a_missing_module_a_missing_directory_and_too_few_runs_are_located(tmp_p
     with pytest.raises(ScenarioError) as info:
         scenario(tmp_path, load=f", load: {{run: {rel}}}", name="c", runs=4)
     assert "has 3 run(s), fewer than runs: 4 (run r takes the source's run r)" in str(info.value)
+
+
+def test_a_phase_can_freeze_some_modules_and_names_are_checked(tmp_path):
+    text = TRAIN.replace("STATES", "5").replace("LOAD", "").replace("schedule: {trials: TRIALS}", textwrap.dedent("""\
+        schedule:
+          phases:
+            - {name: still, trials: 10, frozen: [critic]}
+            - {name: learns, trials: 1}"""))
+    sc = load_scenario_text(text, str(tmp_path / "p.yaml"))
+    from animat.scheduler import Simulation
+
+    sim = Simulation(sc, np.arange(3))
+    w0 = sim.modules["critic"].w.copy()
+    sim.phases = sim.phases[:1]  # the first phase only: the critic must not have learned
+    sim.run()
+    np.testing.assert_array_equal(sim.modules["critic"].w, w0)
+    sim = Simulation(sc, np.arange(3))
+    sim.run()
+    assert not np.array_equal(sim.modules["critic"].w, w0)  # the second phase learns
+    with pytest.raises(ScenarioError) as info:
+        load_scenario_text(text.replace("frozen: [critic]", "frozen: [critc]"), str(tmp_path / "q.yaml"))
+    assert "schedule.phases[0].frozen[0]: unknown module 'critc'; did you mean 'critic'?" in str(info.value)

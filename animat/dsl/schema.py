@@ -78,6 +78,8 @@ class PhaseSpec(Strict):
     max_steps: int | None = Field(None, ge=1)
     learn: bool = True
     deterministic: bool = False
+    frozen: list[str] = Field(default_factory=list, description="modules that do not learn in this phase "
+                              "(the others learn as learn: says)")
     world: dict[str, Any] = Field(default_factory=dict, description="world param overrides")
     stop: list[StopSpec] = Field(default_factory=list)
 

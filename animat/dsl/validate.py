@@ -180,6 +180,7 @@ def validate(doc: Document, axes: list[str] | None = None) -> Scenario:
     if graph is not None:
         problems += _check_refs(spec, graph, world_cls, doc, list(spec.sweep) if axes is None else axes)
         problems += size_problems(spec, graph, doc)
+        problems += _frozen_problems(spec, doc)
     preload = {}
     if graph is not None and not problems and any(m.load for m in spec.agent.modules.values()):
         from ..preload import load_states
@@ -193,6 +194,13 @@ def validate(doc: Document, axes: list[str] | None = None) -> Scenario:
     if spec.sweep:
         scenario.cells = _cells(scenario, doc)
     return scenario
+
+
+def _frozen_problems(spec: ScenarioSpec, doc: Document) -> list[Problem]:
+    """A phase's ``frozen:`` must name modules of the agent."""
+    names = list(spec.agent.modules)
+    return [doc.problem(("schedule", "phases", i, "frozen", k), f"unknown module '{n}'{suggest(n, names)}")
+            for i, ph in enumerate(spec.schedule.phases) for k, n in enumerate(ph.frozen) if n not in names]
 
 
 def _said_once(problems: list[Problem]) -> list[Problem]:
