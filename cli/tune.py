@@ -26,7 +26,7 @@ def tune(
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No line per setting, no progress bars."),
 ) -> None:
     """Tune a scenario's params (or compare variants with equal budgets); confirm on fresh seeds."""
-    from animat.cli.main import _fail
+    from animat.cli.common import fail as _fail
     from animat.dsl import ScenarioError
     from animat.tune import TuneMissing, load_plan, load_source, new_tune_dir, require_optuna
     from animat.tune import tune as run_tune

@@ -349,7 +349,7 @@ def test_gymnasium_world_checkpoint_resumes(gym):
     b.interrupt = True  # stop after the first tick, checkpoint, resume in a fresh simulation
     assert not b.run()
     state = b.state_dict()
-    assert state["world/state/envs"].size > 0
+    assert state.get("world", "state", "envs").size > 0
     c = Simulation(s, np.arange(2))
     c.load_state_dict(state)
     assert c.run()

@@ -14,9 +14,10 @@ checkpoints, tasks not yet started return at once, and whatever has not come bac
 after :data:`GRACE_S` seconds is cancelled. A task whose worker process (or node) is
 lost is run again once by Ray (``max_retries=1``); a second loss is a failed job.
 
-With no ``address`` a local Ray is started for the run (``num_cpus`` = ``--workers``,
-else one per core) on 127.0.0.1, without dashboard or usage statistics, and stopped
-afterwards; with one, the driver joins that cluster (``ray start --head`` printed it).
+With no ``address`` a local Ray is started (``num_cpus`` = ``--workers``, else one per
+core) on 127.0.0.1, without dashboard or usage statistics, and stopped by
+:meth:`RayBackend.close`; with one, the driver joins that cluster (the address
+``ray start --head`` printed).
 """
 
 from __future__ import annotations
@@ -57,8 +58,9 @@ class RayBackend:
 
     def connect(self):
         """Join (or start) Ray; returns the ``ray`` module."""
-        if self.address is None:
-            # a Ray started here advertises 127.0.0.1, not this machine's network address; read at import
+        if self.address is None or _loopback(self.address):
+            # a Ray started here (or a cluster on 127.0.0.1) uses 127.0.0.1, not this machine's network
+            # address: Ray reads this at import
             os.environ.setdefault("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")
         ray = import_ray()
         if ray.is_initialized():
@@ -73,11 +75,16 @@ class RayBackend:
                 ray.init(num_cpus=self.num_cpus or default_workers(), **quiet)
         except (ConnectionError, RuntimeError, ValueError) as exc:
             where = f"at {self.address}" if self.address else "on this machine"
-            raise BackendError(f"--backend ray: cannot start or join a Ray cluster {where}: {exc}") from None
+            hint = ""
+            if self.address is not None and "RAY_AUTH_MODE" not in os.environ:
+                hint = (" (a cluster from `ray start` checks a token: export RAY_AUTH_MODE=token, with the head "
+                        "node's ~/.ray/auth_token on this machine)")
+            raise BackendError(f"--backend ray: cannot start or join a Ray cluster {where}: {exc}{hint}") from None
         self._owned = True
         return ray
 
     def close(self) -> None:
+        """Stop the Ray this backend started (a joined cluster goes on)."""
         if self._owned:
             import ray
 
@@ -87,11 +94,7 @@ class RayBackend:
     def run(self, tasks: list[Task], progress: Progress, holder: dict[str, Any]) -> list[Result]:
         if not tasks:
             return []
-        ray = self.connect()
-        try:
-            return self._run(ray, tasks, progress, holder)
-        finally:
-            self.close()
+        return self._run(self.connect(), tasks, progress, holder)
 
     def _run(self, ray, tasks: list[Task], progress: Progress, holder: dict[str, Any]) -> list[Result]:
         coordinator = ray.remote(num_cpus=0)(Coordinator).remote()
@@ -131,6 +134,11 @@ class RayBackend:
         for rel, data in files.items():
             atomic_write(Path(task.out) / rel, data)
         return Result(task, status, error)
+
+
+def _loopback(address: str) -> bool:
+    host = address.removeprefix("ray://").rsplit(":", 1)[0].strip("[]")
+    return host in ("localhost", "::1") or host.startswith("127.")
 
 
 def job_inputs(task: Task) -> dict[str, bytes]:

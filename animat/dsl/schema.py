@@ -9,7 +9,7 @@ from __future__ import annotations
 import re
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
+from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
 
 from .tune import TuneSpec
 
@@ -28,9 +28,22 @@ class ComponentSpec(BaseModel):
         return dict(self.model_extra or {})
 
 
+class LoadSpec(Strict):
+    """Start a module from the state another run's module ended with (animat/preload.py)."""
+
+    run: str = Field(description="the run directory (relative to the scenario file's folder)")
+    module: str | None = Field(None, description="the module's name there (default: this module's name)")
+    cell: int = Field(0, ge=0, description="the sweep cell of a swept source")
+    from_run: int | None = Field(None, ge=0, description="every run starts from this source run (default: run r "
+                                 "from the source's run r)")
+
+
 class ModuleSpec(ComponentSpec):
     inputs: dict[str, str] = Field(default_factory=dict,
                                    description="port -> module.port | world.output | prev(module.port)")
+    load: LoadSpec | None = Field(None, description="start from another run's learned state: {run: DIR, "
+                                  "module: NAME}")
+    frozen: bool = Field(False, description="never learns, in any phase (a behaviour trained once and reused)")
 
     def params(self) -> dict[str, Any]:
         return dict(self.model_extra or {})
@@ -65,6 +78,8 @@ class PhaseSpec(Strict):
     max_steps: int | None = Field(None, ge=1)
     learn: bool = True
     deterministic: bool = False
+    frozen: list[str] = Field(default_factory=list, description="modules that do not learn in this phase "
+                              "(the others learn as learn: says)")
     world: dict[str, Any] = Field(default_factory=dict, description="world param overrides")
     stop: list[StopSpec] = Field(default_factory=list)
 
@@ -78,7 +93,8 @@ class ScheduleSpec(Strict):
 
 
 BUILTIN_METRICS = ("trial_steps", "trial_return", "trials")
-Summary = Literal["mean", "last", "first", "sum", "min", "max", "count", "trials_to", "steps_to"]
+Summary = Literal["mean", "last", "first", "sum", "min", "max", "count", "trials_to", "steps_to",
+                  "median", "nanmean", "nanmedian", "nanmax"]  # nan…: over the trials whose value is not NaN
 
 
 class MetricSpec(Strict):
@@ -152,7 +168,7 @@ class ExpectSpec(Strict):
 
 
 def _expect(v: Any) -> Any:
-    """Accept DESIGN's mapping form ``{metric: {mean: ">= 0.9"}}`` beside the list form."""
+    """Accept the mapping form ``{metric: {mean: ">= 0.9"}}`` beside the list form."""
     if isinstance(v, dict):
         out = []
         for metric, rules in v.items():
@@ -187,10 +203,11 @@ class FigureSpec(Strict):
     """A figure: learning_curve (a per-trial metric with seed bands), sweep (a metric along a sweep
     axis), bars (a vector metric's components against reference values), probe_curve (recorded
     ports over trials), maze_policy (preferred moves and values of a grid maze, from probes),
-    trajectories (recorded robot poses over the arena drawing)."""
+    trajectories (recorded robot poses over the arena drawing), error_by_chain (a per-trial error metric's
+    quartiles at each value of the per-trial metric named by x, e.g. a way-finder's chain length)."""
 
     kind: Literal["learning_curve", "sweep", "bars", "probe_curve", "maze_policy", "receptive_fields",
-                  "output_map", "response_map", "metric_series", "trajectories"]
+                  "output_map", "response_map", "metric_series", "trajectories", "error_by_chain"]
     metric: str | None = None
     reference: list[float] = Field(default_factory=list, description="bars: the predicted values")
     ports: list[str] = Field(default_factory=list, description="probe_curve: recorded ports to draw")
@@ -207,7 +224,8 @@ class FigureSpec(Strict):
     at: list[int] = Field(default_factory=list, description="receptive_fields: trials to draw (default: the last); "
                           "trajectories: trials, 0-based (default: the first and last recorded)")
     phase: str | None = Field(None, description="output_map, receptive_fields: only probes of this phase")
-    x: str | None = Field(None, description="sweep param on the x axis (kind: sweep)")
+    x: str | None = Field(None, description="sweep param on the x axis (kind: sweep); error_by_chain: the "
+                          "per-trial metric that groups the error (a chain length)")
     series: str | None = Field(None, description="sweep param drawn as one line per value")
     best_over: list[str] = Field(default_factory=list)
     best: Literal["min", "max"] = "min"
@@ -217,8 +235,9 @@ class FigureSpec(Strict):
     log: bool = Field(False, description="learning_curve, metric_series: a logarithmic y axis")
     metrics: list[str] = Field(default_factory=list, description="metric_series: scalar metrics read as one curve")
     xs: list[float] = Field(default_factory=list, description="metric_series: the x of each metric")
-    xlabel: str = Field("", description="metric_series: the x axis label")
-    ylabel: str = Field("", description="metric_series: the y axis label")
+    xlabel: str = Field("", description="metric_series, sweep, learning_curve: the x axis label (e.g. α for lr)")
+    ylabel: str = Field("", description="metric_series, sweep, learning_curve: the y axis label")
+    series_label: str = Field("", description="sweep: the legend's name of the series param (e.g. λ for lam)")
     shade: Literal["sigmoid", "signed"] = Field(
         "sigmoid", description="receptive_fields: colour each unit by σ(w) (a logistic output), or by w/max|w| "
         "(weights of any scale, e.g. an ASE's), labelled with w")
@@ -239,7 +258,7 @@ class FigureSpec(Strict):
                 "probe_curve": ["ports"], "maze_policy": ["policy", "values"],
                 "receptive_fields": ["centres", "info"], "output_map": ["points", "output"],
                 "response_map": ["input", "dims", "ranges", "output"], "metric_series": ["metrics", "xs"],
-                "trajectories": ["points"]}[self.kind]
+                "trajectories": ["points"], "error_by_chain": ["metric", "x"]}[self.kind]
         missing = [k for k in need if not getattr(self, k)]
         if missing:
             raise ValueError(f"a {self.kind} figure needs {' and '.join(missing)}")
@@ -256,6 +275,13 @@ class FigureSpec(Strict):
 
 
 NAME = r"^[A-Za-z0-9][A-Za-z0-9_.-]*$"
+PACKAGE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+
+
+def _plugin(v: str) -> str:
+    if not PACKAGE.match(v):
+        raise ValueError("expected a top-level package name (an identifier such as my_animat_modules)")
+    return v
 
 
 class ScenarioSpec(Strict):
@@ -271,7 +297,8 @@ class ScenarioSpec(Strict):
     metrics: list[Annotated[MetricSpec, BeforeValidator(_metric)]] = Field(default_factory=list)
     expect: Annotated[list[ExpectSpec], BeforeValidator(_expect)] = Field(default_factory=list)
     sweep: dict[str, list[Any]] = Field(default_factory=dict, description="param path -> values (a grid)")
-    plugins: list[str] = Field(default_factory=list, description="packages whose modules may be named")
+    plugins: list[Annotated[str, AfterValidator(_plugin)]] = Field(
+        default_factory=list, description="top-level packages whose classes may be named as package.module:Class")
     record: list[Annotated[RecordSpec, BeforeValidator(_record)]] = Field(default_factory=list)
     figures: list[FigureSpec] = Field(default_factory=list)
     quick: dict[str, Any] = Field(default_factory=dict, description="overrides for --quick runs")

@@ -15,8 +15,9 @@ from typing import TYPE_CHECKING, Any, get_args, get_origin
 
 from pydantic import BaseModel, ValidationError
 
-from ..module import resolve
+from ..registry import resolve
 from .errors import Problem, ScenarioError, dotted, suggest
+from .limits import cells_problem, nonfinite_params, nonfinite_values, size_problems
 from .loader import Document, apply_overrides, load_file, load_text
 from .schema import ScenarioSpec
 from .templates import expand_uses
@@ -38,13 +39,14 @@ class Scenario:
     module_params: dict[str, BaseModel]
     graph: Graph
     cells: list[dict[str, Any]] = field(default_factory=list)  # sweep grid: path -> value
+    preload: dict[str, dict] = field(default_factory=dict)  # module -> loaded state (animat/preload.py)
 
     @property
     def name(self) -> str:
         return self.spec.name
 
     def metric_columns(self) -> list:
-        from ..metrics import metric_columns
+        from .columns import metric_columns
 
         return metric_columns(self.spec, self.graph.shapes, tuple(self.world_cls.events))
 
@@ -68,6 +70,10 @@ class Scenario:
         for name, spec in self.spec.agent.modules.items():
             data["agent"]["modules"][name] = {"type": spec.type, "inputs": dict(spec.inputs),
                                               **self.module_params[name].model_dump(mode="json")}
+            if spec.load is not None:
+                data["agent"]["modules"][name]["load"] = spec.load.model_dump(mode="json", exclude_none=True)
+            if spec.frozen:
+                data["agent"]["modules"][name]["frozen"] = True
         return data
 
 
@@ -117,12 +123,15 @@ def validate(doc: Document, axes: list[str] | None = None) -> Scenario:
     problems: list[Problem] = []
     if not isinstance(doc.data, dict):
         raise ScenarioError([doc.problem((), "expected a mapping of scenario keys (name, world, agent, ...)")])
-    doc = expand_uses(doc)  # use: templates become ordinary modules first (DESIGN §6)
+    doc = expand_uses(doc)  # use: templates become ordinary modules first (animat/dsl/templates.py)
+    problems += nonfinite_values(doc)
     try:
         spec = ScenarioSpec.model_validate(doc.data)
     except ValidationError as exc:
-        problems = pydantic_problems(exc, doc, (), ScenarioSpec)
-        raise ScenarioError(problems + _component_problems(doc)) from None
+        problems += pydantic_problems(exc, doc, (), ScenarioSpec)
+        raise ScenarioError(_said_once(problems + _component_problems(doc))) from None
+    if (too_many := cells_problem(spec, doc)) is not None:
+        problems.append(too_many)
 
     plugins = spec.plugins
     world_cls = world_params = None
@@ -131,6 +140,8 @@ def validate(doc: Document, axes: list[str] | None = None) -> Scenario:
     except KeyError as exc:
         problems.append(doc.problem(("world", "type"), exc.args[0]))
     if world_cls is not None:
+        problems += [doc.problem(("world", "type"), f"world '{spec.world.type}' breaks the world contract: {msg}")
+                     for msg in world_cls.contract_problems()]
         world_params = _params(world_cls, spec.world.params(), doc, ("world",), problems)
     phase_world_params = []
     for i, phase in enumerate(spec.schedule.phases):
@@ -158,7 +169,7 @@ def validate(doc: Document, axes: list[str] | None = None) -> Scenario:
         if params is not None:
             module_classes[name], module_params[name] = cls, params
     if problems:
-        raise ScenarioError(problems)
+        raise ScenarioError(_said_once(problems))
 
     from ..graph import build_graph  # here, not at import: graph imports the dsl's errors
 
@@ -168,13 +179,35 @@ def validate(doc: Document, axes: list[str] | None = None) -> Scenario:
     problems += gproblems
     if graph is not None:
         problems += _check_refs(spec, graph, world_cls, doc, list(spec.sweep) if axes is None else axes)
+        problems += size_problems(spec, graph, doc)
+        problems += _frozen_problems(spec, doc)
+    preload = {}
+    if graph is not None and not problems and any(m.load for m in spec.agent.modules.values()):
+        from ..preload import load_states
+
+        preload, lproblems = load_states(spec, module_classes, module_params, graph, doc)
+        problems += lproblems
     if problems:
-        raise ScenarioError(problems)
+        raise ScenarioError(_said_once(problems))
     scenario = Scenario(doc, spec, world_cls, world_params, phase_world_params, module_classes,
-                        module_params, graph)
+                        module_params, graph, preload=preload)
     if spec.sweep:
         scenario.cells = _cells(scenario, doc)
     return scenario
+
+
+def _frozen_problems(spec: ScenarioSpec, doc: Document) -> list[Problem]:
+    """A phase's ``frozen:`` must name modules of the agent."""
+    names = list(spec.agent.modules)
+    return [doc.problem(("schedule", "phases", i, "frozen", k), f"unknown module '{n}'{suggest(n, names)}")
+            for i, ph in enumerate(spec.schedule.phases) for k, n in enumerate(ph.frozen) if n not in names]
+
+
+def _said_once(problems: list[Problem]) -> list[Problem]:
+    """A non-finite number another check also refused (``lam: .nan`` is above 1 too) is said once."""
+    marks = {(p.file, p.line, p.col) for p in problems if not p.message.startswith("expected a finite number")}
+    return [p for p in problems if not (p.message.startswith("expected a finite number")
+                                        and (p.file, p.line, p.col) in marks)]
 
 
 def _component_problems(doc: Document) -> list[Problem]:
@@ -206,7 +239,7 @@ def _params(cls, raw: dict, doc: Document, path: tuple, problems: list, only: se
     directory (the validation context ``{"base": dir}``), and problems inside such a file (a
     ScenarioError raised by its validator) are reported at that file's own lines."""
     try:
-        return cls.Params.model_validate(raw, context={"base": str(Path(doc.file).parent)})
+        params = cls.Params.model_validate(raw, context={"base": str(Path(doc.file).parent)})
     except ScenarioError as exc:
         problems.extend(exc.problems)
         return None
@@ -218,6 +251,13 @@ def _params(cls, raw: dict, doc: Document, path: tuple, problems: list, only: se
                      and p.path[len(prefix):].split(".")[0].split("[")[0] in only] or found
         problems.extend(found)
         return None
+    bad = nonfinite_params(params, doc, path)
+    if only is not None:
+        prefix = dotted(path) + "."
+        bad = [p for p in bad if p.path[len(prefix):].split(".")[0].split("[")[0] in only]
+    seen = {(p.file, p.line, p.col) for p in problems}
+    problems.extend(p for p in bad if (p.file, p.line, p.col) not in seen)  # .nan in the YAML: said once
+    return None if bad else params
 
 
 def _check_refs(spec: ScenarioSpec, graph: Graph, world_cls, doc: Document, axes: list[str]) -> list[Problem]:
@@ -271,7 +311,7 @@ def _check_refs(spec: ScenarioSpec, graph: Graph, world_cls, doc: Document, axes
             problems.append(doc.problem(("record", i, "port"), f"'{r.port}' is recorded twice"))
         if r.phase and r.phase not in (phases or ["main"]):
             problems.append(doc.problem(("record", i, "phase"), f"unknown phase '{r.phase}'{suggest(r.phase, phases)}"))
-    from ..metrics import metric_columns
+    from .columns import metric_columns
 
     metric_names = [c.name for c in metric_columns(spec, graph.shapes, tuple(world_cls.events))]
     stops = [(("schedule", "stop", i), s) for i, s in enumerate(spec.schedule.stop)]
@@ -303,15 +343,17 @@ def _check_refs(spec: ScenarioSpec, graph: Graph, world_cls, doc: Document, axes
         if f.kind == "bars" and f.metric in metric_names:
             problems.append(doc.problem(path + ("metric",), f"a bars figure draws a vector metric; '{f.metric}' "
                                         "is a scalar"))
-        if f.kind == "maze_policy" and world_cls.type_name != "grid_maze":
-            problems.append(doc.problem(path, "a maze_policy figure needs a grid_maze world"))
-        if f.kind == "trajectories" and world_cls.type_name != "arena":
-            problems.append(doc.problem(path, "a trajectories figure needs an arena world"))
+        if f.kind in ("maze_policy", "trajectories") and f.kind not in world_cls.capabilities:
+            has = ", ".join(sorted(world_cls.capabilities)) or "none"
+            problems.append(doc.problem(path, f"a {f.kind} figure needs a world with the capability '{f.kind}' "
+                                        f"({world_cls.type_name} has {has})"))
         if f.metric and f.metric not in metric_names and not (
                 f.kind == "bars" and any(n.startswith(f.metric + "[") for n in metric_names)):
             hint = suggest(f.metric, metric_names)
             problems.append(doc.problem(path + ("metric",), f"unknown metric '{f.metric}'{hint}"))
-        for key in [k for k in (f.x, f.series, *f.best_over) if k]:
+        if f.kind == "error_by_chain" and f.x not in metric_names:  # its x is a per-trial metric
+            problems.append(doc.problem(path + ("x",), f"unknown metric '{f.x}'{suggest(f.x, metric_names)}"))
+        for key in [k for k in (None if f.kind == "error_by_chain" else f.x, f.series, *f.best_over) if k]:
             if key not in axes:
                 problems.append(doc.problem(path, f"'{key}' is not a sweep axis{suggest(key, axes)}"))
         named = [(k, getattr(f, k)) for k in ("policy", "values", "centres", "info", "weights", "points", "output")
@@ -380,10 +422,10 @@ def _cells(scenario: Scenario, doc: Document) -> list[dict[str, Any]]:
 def pydantic_problems(exc: ValidationError, doc: Document, prefix: tuple, model: type) -> list[Problem]:
     out = []
     for err in exc.errors(include_url=False):
-        loc = tuple(p for p in err["loc"] if not _is_tag(p))
+        loc = _data_loc(err["loc"], _at(doc.data, prefix))
         path = prefix + loc
         kind = err["type"]
-        if kind == "extra_forbidden":
+        if kind == "extra_forbidden" and loc:
             key = loc[-1]
             allowed = _fields_at(model, loc[:-1])
             hint = suggest(str(key), allowed) if allowed else ""
@@ -402,6 +444,33 @@ def pydantic_problems(exc: ValidationError, doc: Document, prefix: tuple, model:
                 msg += f" (got {given!r})"
             out.append(doc.problem(path, msg))
     return out
+
+
+def _data_loc(loc: tuple, data: Any) -> tuple:
+    """A pydantic error's location as a path into the data: its union and validator tags
+    (``function-after[...]``) dropped, but a key of the data kept even when it looks like one."""
+    out: list = []
+    node = data
+    for part in loc:
+        if isinstance(node, dict) and part in node:
+            node = node[part]
+        elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
+            node = node[part]
+        elif _is_tag(part):
+            continue
+        else:
+            node = None
+        out.append(part)
+    return tuple(out)
+
+
+def _at(data: Any, path: tuple) -> Any:
+    for part in path:
+        try:
+            data = data[part]
+        except (KeyError, IndexError, TypeError):
+            return None
+    return data
 
 
 def _is_tag(part: Any) -> bool:

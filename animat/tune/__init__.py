@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from pathlib import Path
 
-from animat.runs import atomic_write
+from animat.rundir import atomic_write
 
 from .subject import Plan, Subject, load_plan
 

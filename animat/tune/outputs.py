@@ -10,7 +10,7 @@ from typing import Any
 
 import yaml
 
-from animat.runs import atomic_write
+from animat.rundir import atomic_write
 
 from .subject import Plan, Subject
 

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from animat.metrics import stats
-from animat.runs import atomic_write
+from animat.rundir import atomic_write
 
 from .confirm import Confirmation
 from .outputs import short

@@ -2,6 +2,7 @@
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -48,7 +49,7 @@ def test_ctrl_c_says_interrupted_first_judges_nothing_and_exits_promptly(tmp_pat
     out = tmp_path / "runs"
     args = ["run", str(REPEATED), "--out", str(out), "--workers", "1", "--set", "runs=10"]
     proc = subprocess.Popen([sys.executable, "-m", "animat.cli.main", *args], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True, env={**os.environ, "COLUMNS": "200"})
     deadline = time.time() + 60
     while time.time() < deadline and not list(out.glob("*/*/run.json")):
         time.sleep(0.05)
@@ -59,6 +60,10 @@ def test_ctrl_c_says_interrupted_first_judges_nothing_and_exits_promptly(tmp_pat
     waited = time.time() - t0
     assert proc.returncode == 130, stderr
     lines = stdout.splitlines()
+    bar = next(ln for ln in lines if re.search(r"\d+/\d+ trials", ln))
+    assert "(interrupted)" in bar  # the progress bar stays where it stopped, not filled up
+    done, total = (int(x) for x in re.search(r"(\d+)/(\d+)", bar).groups())
+    assert 0 < done < total
     first = next(i for i, ln in enumerate(lines) if ln.startswith("interrupted"))
     assert lines[first].startswith("interrupted after ") and "the numbers below are partial and no claim is judged" \
         in lines[first]
@@ -192,12 +197,12 @@ def test_version():
 
 
 def test_modules_never_cut_a_word():
-    from animat.module import MODULES, WORLDS, load_builtins
+    from animat.registry import MODULES, WORLDS
 
-    load_builtins()
     res = runner.invoke(app, ["modules"])
     assert res.exit_code == 0
-    docs = {n: " ".join((c.__doc__ or "").strip().split("\n\n")[0].split()) for n, c in {**MODULES, **WORLDS}.items()}
+    types = {**MODULES.available(), **WORLDS.available()}
+    docs = {n: " ".join((c.__doc__ or "").strip().split("\n\n")[0].split()) for n, c in types.items()}
     lines = [ln for ln in res.output.splitlines() if ln.startswith("  ")]
     assert len(lines) == len(docs)
     for ln in lines:
@@ -210,3 +215,12 @@ def test_modules_never_cut_a_word():
             assert text == full
     assert _summary_line("alpha beta gamma delta epsilon zeta eta theta iota kappa lambda mu", 30) == \
         "alpha beta gamma delta …"
+
+
+def test_describe_prints_defaults_as_yaml():
+    res = runner.invoke(app, ["describe", "cartpole"])
+    assert res.exit_code == 0
+    assert "default {cart: 0.0, pole: 0.0}" in res.output and "default {mode: rest, scale: 0.05}" in res.output
+    assert "Friction(" not in res.output and "'rest'" not in res.output
+    gbf = runner.invoke(app, ["describe", "gbf"]).output
+    assert "default {centre: 0.5, spread: 0.01, width: 0.1}" in gbf and "GBFInit(" not in gbf
