@@ -8,9 +8,10 @@ module must be of the same type, and every state array must have the same shape 
 is a validation error at the ``load:`` key, saying which array differs. With ``frozen: true`` beside
 it the module then never learns (see :mod:`animat.scheduler`).
 
-Loading happens when a run is built; traces and other within-trial arrays are cleared by the module's
-``reset`` at the first trial as usual, so only what was learned carries over. Loading draws no random
-numbers: every other component's stream is unchanged.
+The source is read, and the shapes checked, by :func:`check` (the CLI calls it after validation:
+``animat validate``, ``run``, ``sweep``) or else when a run is built (:func:`states`). Traces and other
+within-trial arrays are cleared by the module's ``reset`` at the first trial as usual, so only what was
+learned carries over. Loading draws no random numbers: every other component's stream is unchanged.
 """
 
 from __future__ import annotations
@@ -22,6 +23,31 @@ import numpy as np
 from .dsl.errors import Problem
 
 Preload = dict[str, dict[str, np.ndarray]]  # module -> state key -> (runs, ...) array for this scenario's runs
+
+
+def check(scenario) -> None:
+    """Read every ``load:`` source into ``scenario.preload``; a :class:`~animat.dsl.ScenarioError` with
+    every located problem when one cannot be loaded."""
+    from .dsl.errors import ScenarioError
+
+    if scenario.preload is not None:
+        return
+    spec = scenario.spec
+    preload, problems = load_states(spec, scenario.module_classes, scenario.module_params, scenario.graph,
+                                    scenario.doc)
+    if problems:
+        raise ScenarioError(problems)
+    scenario.preload = preload
+
+
+def states(scenario) -> Preload:
+    """The loaded state of every ``load:`` module (read once per scenario object)."""
+    if scenario.preload is None:
+        if not any(m.load for m in scenario.spec.agent.modules.values()):
+            scenario.preload = {}
+        else:
+            check(scenario)
+    return scenario.preload
 
 
 def _source_dir(doc, text: str) -> Path:

@@ -37,6 +37,8 @@ from .dsl.schema import PhaseSpec
 from .graph import Ref
 from .metrics import Recorder
 from .module import BuildContext, StepContext
+from .preload import apply as apply_loaded
+from .preload import states
 from .rundir import Checkpoint
 from .seeds import RunStreams
 
@@ -72,16 +74,15 @@ class Simulation:
         self.world.setup(BuildContext(B, seed, self.runs, {}, self.world.dims({}),
                                       RunStreams(seed, self.runs, "world")))
         self.modules = {}
+        preload = states(scenario)
         # what sensors may see (docs/architecture.md, "The world contract")
         view = self.world.view() if "view" in self.world.capabilities else None
         for name in graph.order:
             mod = scenario.module_classes[name](name, scenario.module_params[name])
             mod.setup(BuildContext(B, seed, self.runs, graph.in_shapes[name], graph.dims[name],
                                    RunStreams(seed, self.runs, f"module:{name}"), view))
-            if name in scenario.preload:  # load: another run's learned state (animat/preload.py)
-                from .preload import apply
-
-                apply(mod, scenario.preload[name], self.runs)
+            if name in preload:  # load: another run's learned state (animat/preload.py)
+                apply_loaded(mod, preload[name], self.runs)
             self.modules[name] = mod
         self._rngs = {"world": self.world.rng, **{n: m.rng for n, m in self.modules.items()}}
         # only modules that override a hook are called for it

@@ -19,9 +19,12 @@ def fail(exc: BaseException) -> NoReturn:
 
 def load(file: Path, sets: list[str], quick: bool):
     from animat.dsl import ScenarioError, load_scenario
+    from animat.preload import check
 
     try:
-        return load_scenario(str(file), sets or [], quick=quick)
+        scenario = load_scenario(str(file), sets or [], quick=quick)
+        check(scenario)  # load: sources read and their shapes checked, as part of validation
+        return scenario
     except ScenarioError as exc:
         fail(exc)
 

@@ -7,6 +7,7 @@ import pytest
 
 from animat.dsl import ScenarioError
 from animat.dsl.validate import load_scenario_text
+from animat.preload import check
 from animat.rundir import Checkpoint, RunDir
 from animat.runs import new_run_dir, run_scenario
 
@@ -27,7 +28,9 @@ TRAIN = textwrap.dedent("""\
 def scenario(tmp_path, states=5, trials=30, load="", name="train", runs=3):
     text = (TRAIN.replace("STATES", str(states)).replace("TRIALS", str(trials)).replace("LOAD", load)
             .replace("name: train", f"name: {name}").replace("runs: 3", f"runs: {runs}"))
-    return load_scenario_text(text, str(tmp_path / f"{name}.yaml")), text
+    sc = load_scenario_text(text, str(tmp_path / f"{name}.yaml"))
+    check(sc)  # as the CLI does after validation: the load: sources read, their shapes checked
+    return sc, text
 
 
 def run(tmp_path, sc, text):

@@ -39,7 +39,7 @@ class Scenario:
     module_params: dict[str, BaseModel]
     graph: Graph
     cells: list[dict[str, Any]] = field(default_factory=list)  # sweep grid: path -> value
-    preload: dict[str, dict] = field(default_factory=dict)  # module -> loaded state (animat/preload.py)
+    preload: dict[str, dict] | None = None  # module -> loaded state, filled by animat/preload.py
 
     @property
     def name(self) -> str:
@@ -181,16 +181,10 @@ def validate(doc: Document, axes: list[str] | None = None) -> Scenario:
         problems += _check_refs(spec, graph, world_cls, doc, list(spec.sweep) if axes is None else axes)
         problems += size_problems(spec, graph, doc)
         problems += _frozen_problems(spec, doc)
-    preload = {}
-    if graph is not None and not problems and any(m.load for m in spec.agent.modules.values()):
-        from ..preload import load_states
-
-        preload, lproblems = load_states(spec, module_classes, module_params, graph, doc)
-        problems += lproblems
     if problems:
         raise ScenarioError(_said_once(problems))
     scenario = Scenario(doc, spec, world_cls, world_params, phase_world_params, module_classes,
-                        module_params, graph, preload=preload)
+                        module_params, graph)
     if spec.sweep:
         scenario.cells = _cells(scenario, doc)
     return scenario

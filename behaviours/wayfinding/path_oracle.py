@@ -5,8 +5,8 @@ it could have driven. The shortest path is the arena's business, not the agent's
 the arena's view (the trial's obstacles, the robot's radius, the start pose once the world has reset)
 and computes, at the start of every trial, the length of the shortest collision-free path from the
 start to the edge of the goal region — the path to the goal's centre less its radius — by the
-visibility graph of :mod:`animat.worlds.arena.shortest_path`. Nothing an agent module reads comes from
-here: wire it only to metrics.
+visibility graph of animat/worlds/arena/shortest_path.py (the view's ``shortest_path``). Nothing an
+agent module reads comes from here: wire it only to metrics.
 
 ``shortest`` is NaN where the goal cannot be reached (or is reached at the start); ``ratio`` is the
 trial's distance so far over ``shortest`` (so its value at the trial's end is the path ratio).
@@ -50,7 +50,7 @@ class PathOracle(Module):
 
     def build(self, ctx) -> None:
         view = ctx.world
-        if view is None or not hasattr(view, "obstacles"):
+        if view is None or not hasattr(view, "shortest_path"):
             raise ValueError("path_oracle reads an arena: it needs world type 'arena' (this world gives it no view)")
         if self.params.goal >= len(view.goals):
             raise ValueError(f"path_oracle: goal {self.params.goal} does not exist "
@@ -59,14 +59,10 @@ class PathOracle(Module):
         self.length = np.full(ctx.batch, np.nan)
 
     def reset(self, mask: np.ndarray) -> None:
-        from animat.worlds.arena.shortest_path import FreeSpace
-
         v, g = self.view, self.params.goal
-        p = v.params
         goal, radius = v.goals[g], float(v.goal_radius[g])
         for b in np.flatnonzero(mask):
-            space = FreeSpace(v.obstacles(b), p.size, p.robot.radius, p.walls, p.wall_radius, self.params.arc)
-            length, _ = space.shortest_path(v.pose[b, :2], goal)
+            length, _ = v.shortest_path(b, v.pose[b, :2], goal, self.params.arc)
             edge = length - radius
             self.length[b] = edge if math.isfinite(length) and edge > 0.0 else np.nan
 

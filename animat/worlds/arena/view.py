@@ -88,6 +88,16 @@ class ArenaView:
             self._rays.load(row, self._arena.rows[row].space)  # a new space (a reset) is read again
         return self._rays.cast(rows, a, b)
 
+    def shortest_path(self, row: int, start, goal, arc: int = 24) -> tuple[float, np.ndarray]:
+        """(length, corner points) of the shortest collision-free path of the robot from ``start`` to
+        ``goal`` among ``row``'s current obstacles (:mod:`animat.worlds.arena.shortest_path`); the length
+        is ``inf`` when there is none."""
+        from .shortest_path import FreeSpace
+
+        p = self._arena.params
+        space = FreeSpace(self.obstacles(row), p.size, p.robot.radius, p.walls, p.wall_radius, arc)
+        return space.shortest_path(start, goal)
+
     def obstacles(self, row: int) -> list:
         """The obstacle specs (fixed and random) of ``row``'s current trial."""
         return list(self._arena.rows[row].obstacles)
