@@ -29,12 +29,12 @@ no validation and builds no dicts: ports are preallocated arrays wired at build.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from .dsl.schema import PhaseSpec
-from .graph import Ref
+from .graph import Ref, parse_ref
 from .metrics import Recorder
 from .module import BuildContext, StepContext
 from .preload import apply as apply_loaded
@@ -59,6 +59,7 @@ class Phase:
     world_params: object
     stops: list
     frozen: frozenset = frozenset()  # modules that do not learn in this phase
+    commands: dict = field(default_factory=dict)  # world command -> Ref, this phase's own
 
 
 class Simulation:
@@ -107,16 +108,20 @@ class Simulation:
         for name in graph.order:
             x = {port: self.port_array(ref) for port, ref in graph.sources[name].items()}
             self.plan.append((self.modules[name].step, x, self._ctx_of[name]))
-        for cmd, ref in graph.commands.items():
-            self.world.cmd[cmd] = self.port_array(ref)
+        self._commands = dict(graph.commands)
+        self._bind_commands({})
 
         phases = spec.schedule.phases or [PhaseSpec(name="main", trials=spec.schedule.trials)]
         self.phases = [
             Phase(p.name, p.trials, p.max_steps or spec.schedule.max_steps, p.learn, p.deterministic,
                   (scenario.phase_world_params[i] if spec.schedule.phases else scenario.world_params),
-                  list(spec.schedule.stop) + list(p.stop), frozenset(p.frozen))
+                  list(spec.schedule.stop) + list(p.stop), frozenset(p.frozen),
+                  {c: parse_ref(t) for c, t in p.commands.items()})
             for i, p in enumerate(phases)
         ]
+        for ph in self.phases:  # a phase's prev() command gets its buffer now: the checkpoint layout is fixed
+            for ref in ph.commands.values():
+                self.port_array(ref)
         self.recorder = Recorder(scenario, self)
         self._stop_source = {c.name: c.source for c in scenario.metric_columns()}
         self.phase = 0
@@ -171,8 +176,14 @@ class Simulation:
         self._reset_rows(everyone)
         self.in_phase = True
 
+    def _bind_commands(self, own: dict) -> None:
+        """The world reads each command from agent.commands' port, or from the phase's own."""
+        for cmd, ref in {**self._commands, **own}.items():
+            self.world.cmd[cmd] = self.port_array(ref)
+
     def _sync_contexts(self, ph: Phase) -> None:
-        """The phase's flags into the shared context and every frozen module's own."""
+        """The phase's flags into the shared context and every frozen module's own, and its commands."""
+        self._bind_commands(ph.commands)
         self.ctx.learn, self.ctx.deterministic = ph.learn, ph.deterministic
         for name, c in self._own_ctx.items():
             c.learn = ph.learn and name not in self._frozen and name not in ph.frozen

@@ -116,3 +116,38 @@ def test_a_phase_can_freeze_some_modules_and_names_are_checked(tmp_path):
     with pytest.raises(ScenarioError) as info:
         load_scenario_text(text.replace("frozen: [critic]", "frozen: [critc]"), str(tmp_path / "q.yaml"))
     assert "schedule.phases[0].frozen[0]: unknown module 'critc'; did you mean 'critic'?" in str(info.value)
+
+
+ARENA = textwrap.dedent("""\
+    name: commands
+    runs: 2
+    world: {type: arena, size: [6.0, 6.0], start: {pose: [3.0, 3.0, 0.0]}, limit: 20}
+    agent:
+      modules:
+        still: {type: wander, cruise: 0.0, max_turn: 0.0}
+        ahead: {type: wander, cruise: 0.4, max_turn: 0.0}
+      commands: {drive: still.command}
+    schedule:
+      max_steps: 20
+      phases:
+        - {name: drive, trials: 1, commands: {drive: ahead.command}}
+        - {name: park, trials: 1}
+    metrics:
+      - {name: moved, port: world.trial_distance, summary: mean, phase: drive}
+      - {name: parked, port: world.trial_distance, summary: mean, phase: park}
+    """)
+
+
+def test_a_phase_can_drive_the_world_from_its_own_commands(tmp_path):
+    sc = load_scenario_text(ARENA, str(tmp_path / "c.yaml"))
+    out = run(tmp_path, sc, ARENA)
+    import json
+
+    metrics = json.loads(RunDir(out).summary_json.read_text())["metrics"]
+    assert metrics["moved"]["mean"] == pytest.approx(0.4 * 0.1 * 20, rel=1e-9)  # 20 ticks at 0.4 m/s
+    assert metrics["parked"]["mean"] == 0.0
+    with pytest.raises(ScenarioError) as info:
+        load_scenario_text(ARENA.replace("commands: {drive: ahead.command}", "commands: {drive: ahead.comand}"),
+                           str(tmp_path / "d.yaml"))
+    assert "schedule.phases[0].commands.drive: unknown port 'ahead.comand'; did you mean 'ahead.command'?" in str(
+        info.value)

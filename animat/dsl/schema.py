@@ -80,6 +80,8 @@ class PhaseSpec(Strict):
     deterministic: bool = False
     frozen: list[str] = Field(default_factory=list, description="modules that do not learn in this phase "
                               "(the others learn as learn: says)")
+    commands: dict[str, str] = Field(default_factory=dict, description="world command -> module.port for this "
+                                     "phase (the others as agent.commands)")
     world: dict[str, Any] = Field(default_factory=dict, description="world param overrides")
     stop: list[StopSpec] = Field(default_factory=list)
 

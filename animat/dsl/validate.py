@@ -181,6 +181,7 @@ def validate(doc: Document, axes: list[str] | None = None) -> Scenario:
         problems += _check_refs(spec, graph, world_cls, doc, list(spec.sweep) if axes is None else axes)
         problems += size_problems(spec, graph, doc)
         problems += _frozen_problems(spec, doc)
+        problems += _phase_command_problems(spec, graph, world, doc)
     if problems:
         raise ScenarioError(_said_once(problems))
     scenario = Scenario(doc, spec, world_cls, world_params, phase_world_params, module_classes,
@@ -195,6 +196,31 @@ def _frozen_problems(spec: ScenarioSpec, doc: Document) -> list[Problem]:
     names = list(spec.agent.modules)
     return [doc.problem(("schedule", "phases", i, "frozen", k), f"unknown module '{n}'{suggest(n, names)}")
             for i, ph in enumerate(spec.schedule.phases) for k, n in enumerate(ph.frozen) if n not in names]
+
+
+def _phase_command_problems(spec: ScenarioSpec, graph: Graph, world, doc: Document) -> list[Problem]:
+    """A phase's ``commands:`` name world commands and ports of the right shape, as agent.commands do."""
+    from ..graph import parse_ref
+
+    problems = []
+    wdims = world.dims({})
+    for i, ph in enumerate(spec.schedule.phases):
+        for cmd, text in ph.commands.items():
+            path = ("schedule", "phases", i, "commands", cmd)
+            if cmd not in world.inputs:
+                problems.append(doc.problem(path, f"{world.type_name} has no command '{cmd}'"
+                                            f"{suggest(cmd, world.inputs)}", key=True))
+                continue
+            ref = parse_ref(text)
+            if ref is None or (ref.module, ref.port) not in graph.shapes:
+                names = [f"{m}.{p}" for m, p in graph.shapes]
+                problems.append(doc.problem(path, f"unknown port {text!r}{suggest(str(text), names)}"))
+                continue
+            want = tuple(wdims.get(s, s) if isinstance(s, str) else s for s in world.inputs[cmd].shape)
+            if graph.shapes[(ref.module, ref.port)] != want:
+                problems.append(doc.problem(path, f"shape mismatch: world command '{cmd}' expects {want} but "
+                                            f"{ref} gives {graph.shapes[(ref.module, ref.port)]}"))
+    return problems
 
 
 def _said_once(problems: list[Problem]) -> list[Problem]:
