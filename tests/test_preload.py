@@ -7,6 +7,7 @@ import pytest
 
 from animat.dsl import ScenarioError
 from animat.dsl.validate import load_scenario_text
+from animat.preload import check
 from animat.rundir import Checkpoint, RunDir
 from animat.runs import new_run_dir, run_scenario
 
@@ -27,7 +28,9 @@ TRAIN = textwrap.dedent("""\
 def scenario(tmp_path, states=5, trials=30, load="", name="train", runs=3):
     text = (TRAIN.replace("STATES", str(states)).replace("TRIALS", str(trials)).replace("LOAD", load)
             .replace("name: train", f"name: {name}").replace("runs: 3", f"runs: {runs}"))
-    return load_scenario_text(text, str(tmp_path / f"{name}.yaml")), text
+    sc = load_scenario_text(text, str(tmp_path / f"{name}.yaml"))
+    check(sc)  # as the CLI does after validation: the load: sources read, their shapes checked
+    return sc, text
 
 
 def run(tmp_path, sc, text):
@@ -113,3 +116,38 @@ def test_a_phase_can_freeze_some_modules_and_names_are_checked(tmp_path):
     with pytest.raises(ScenarioError) as info:
         load_scenario_text(text.replace("frozen: [critic]", "frozen: [critc]"), str(tmp_path / "q.yaml"))
     assert "schedule.phases[0].frozen[0]: unknown module 'critc'; did you mean 'critic'?" in str(info.value)
+
+
+ARENA = textwrap.dedent("""\
+    name: commands
+    runs: 2
+    world: {type: arena, size: [6.0, 6.0], start: {pose: [3.0, 3.0, 0.0]}, limit: 20}
+    agent:
+      modules:
+        still: {type: wander, cruise: 0.0, max_turn: 0.0}
+        ahead: {type: wander, cruise: 0.4, max_turn: 0.0}
+      commands: {drive: still.command}
+    schedule:
+      max_steps: 20
+      phases:
+        - {name: drive, trials: 1, commands: {drive: ahead.command}}
+        - {name: park, trials: 1}
+    metrics:
+      - {name: moved, port: world.trial_distance, summary: mean, phase: drive}
+      - {name: parked, port: world.trial_distance, summary: mean, phase: park}
+    """)
+
+
+def test_a_phase_can_drive_the_world_from_its_own_commands(tmp_path):
+    sc = load_scenario_text(ARENA, str(tmp_path / "c.yaml"))
+    out = run(tmp_path, sc, ARENA)
+    import json
+
+    metrics = json.loads(RunDir(out).summary_json.read_text())["metrics"]
+    assert metrics["moved"]["mean"] == pytest.approx(0.4 * 0.1 * 20, rel=1e-9)  # 20 ticks at 0.4 m/s
+    assert metrics["parked"]["mean"] == 0.0
+    with pytest.raises(ScenarioError) as info:
+        load_scenario_text(ARENA.replace("commands: {drive: ahead.command}", "commands: {drive: ahead.comand}"),
+                           str(tmp_path / "d.yaml"))
+    assert "schedule.phases[0].commands.drive: unknown port 'ahead.comand'; did you mean 'ahead.command'?" in str(
+        info.value)
