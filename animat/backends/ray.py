@@ -63,6 +63,10 @@ class RayBackend:
             # address: Ray reads this at import
             os.environ.setdefault("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")
         ray = import_ray()
+        if os.environ.get("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER") == "0":  # also when Ray was imported before
+            from ray._private import ray_constants
+
+            ray_constants.ENABLE_RAY_CLUSTER = False
         if ray.is_initialized():
             return ray
         quiet = {"include_dashboard": False, "logging_level": "ERROR", "log_to_driver": False}

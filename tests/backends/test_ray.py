@@ -9,6 +9,8 @@ import numpy as np
 import pytest
 from kit import run
 
+os.environ.setdefault("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")  # the local Ray on 127.0.0.1 (docs/scaling.md)
+os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
 ray = pytest.importorskip("ray")
 
 from animat import parallel  # noqa: E402
@@ -28,6 +30,7 @@ def local_ray():
         backend = RayBackend(num_cpus=2)
         backend.connect()
         assert ray.cluster_resources()["CPU"] == 2
+        assert {n["NodeManagerAddress"] for n in ray.nodes()} == {"127.0.0.1"}
         yield backend
         backend.close()
     assert not ray.is_initialized()
