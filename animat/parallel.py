@@ -29,6 +29,7 @@ def run_jobs(scenario, jobs: list[Job], out: Path, workers: int | None = None, s
         results: list[Result] = backend.run(tasks, bar.advance, holder)
         failed = {r.task.job.index: r.error for r in results if r.status == "failed"}
         stopped = holder["interrupt"] or any(r.status == "interrupted" for r in results)
+        bar.stopped = stopped
         if not stopped:
             bar.complete()  # trials a stop criterion skipped count as run
     return ("interrupted" if stopped else "complete"), failed
@@ -46,6 +47,7 @@ class _Progress:
     def __init__(self, show: bool, total: int, name: str):
         self.show, self.total, self.name = show, total, name
         self.ticks = 0
+        self.stopped = False  # interrupted: the bar stays where it got to and says so
 
     def __enter__(self):
         if self.show:
@@ -76,5 +78,7 @@ class _Progress:
 
     def __exit__(self, *exc):
         if self.show:
+            if self.stopped:
+                self.bar.update(self.task, description=f"{self.name} (interrupted)")
             self.bar.__exit__(*exc)
         return False

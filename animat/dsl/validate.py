@@ -39,6 +39,7 @@ class Scenario:
     module_params: dict[str, BaseModel]
     graph: Graph
     cells: list[dict[str, Any]] = field(default_factory=list)  # sweep grid: path -> value
+    preload: dict[str, dict] | None = None  # module -> loaded state, filled by animat/preload.py
 
     @property
     def name(self) -> str:
@@ -69,6 +70,10 @@ class Scenario:
         for name, spec in self.spec.agent.modules.items():
             data["agent"]["modules"][name] = {"type": spec.type, "inputs": dict(spec.inputs),
                                               **self.module_params[name].model_dump(mode="json")}
+            if spec.load is not None:
+                data["agent"]["modules"][name]["load"] = spec.load.model_dump(mode="json", exclude_none=True)
+            if spec.frozen:
+                data["agent"]["modules"][name]["frozen"] = True
         return data
 
 
@@ -175,6 +180,7 @@ def validate(doc: Document, axes: list[str] | None = None) -> Scenario:
     if graph is not None:
         problems += _check_refs(spec, graph, world_cls, doc, list(spec.sweep) if axes is None else axes)
         problems += size_problems(spec, graph, doc)
+        problems += _frozen_problems(spec, doc)
     if problems:
         raise ScenarioError(_said_once(problems))
     scenario = Scenario(doc, spec, world_cls, world_params, phase_world_params, module_classes,
@@ -182,6 +188,13 @@ def validate(doc: Document, axes: list[str] | None = None) -> Scenario:
     if spec.sweep:
         scenario.cells = _cells(scenario, doc)
     return scenario
+
+
+def _frozen_problems(spec: ScenarioSpec, doc: Document) -> list[Problem]:
+    """A phase's ``frozen:`` must name modules of the agent."""
+    names = list(spec.agent.modules)
+    return [doc.problem(("schedule", "phases", i, "frozen", k), f"unknown module '{n}'{suggest(n, names)}")
+            for i, ph in enumerate(spec.schedule.phases) for k, n in enumerate(ph.frozen) if n not in names]
 
 
 def _said_once(problems: list[Problem]) -> list[Problem]:
@@ -332,7 +345,9 @@ def _check_refs(spec: ScenarioSpec, graph: Graph, world_cls, doc: Document, axes
                 f.kind == "bars" and any(n.startswith(f.metric + "[") for n in metric_names)):
             hint = suggest(f.metric, metric_names)
             problems.append(doc.problem(path + ("metric",), f"unknown metric '{f.metric}'{hint}"))
-        for key in [k for k in (f.x, f.series, *f.best_over) if k]:
+        if f.kind == "error_by_chain" and f.x not in metric_names:  # its x is a per-trial metric
+            problems.append(doc.problem(path + ("x",), f"unknown metric '{f.x}'{suggest(f.x, metric_names)}"))
+        for key in [k for k in (None if f.kind == "error_by_chain" else f.x, f.series, *f.best_over) if k]:
             if key not in axes:
                 problems.append(doc.problem(path, f"'{key}' is not a sweep axis{suggest(key, axes)}"))
         named = [(k, getattr(f, k)) for k in ("policy", "values", "centres", "info", "weights", "points", "output")
@@ -401,10 +416,10 @@ def _cells(scenario: Scenario, doc: Document) -> list[dict[str, Any]]:
 def pydantic_problems(exc: ValidationError, doc: Document, prefix: tuple, model: type) -> list[Problem]:
     out = []
     for err in exc.errors(include_url=False):
-        loc = tuple(p for p in err["loc"] if not _is_tag(p))
+        loc = _data_loc(err["loc"], _at(doc.data, prefix))
         path = prefix + loc
         kind = err["type"]
-        if kind == "extra_forbidden":
+        if kind == "extra_forbidden" and loc:
             key = loc[-1]
             allowed = _fields_at(model, loc[:-1])
             hint = suggest(str(key), allowed) if allowed else ""
@@ -423,6 +438,33 @@ def pydantic_problems(exc: ValidationError, doc: Document, prefix: tuple, model:
                 msg += f" (got {given!r})"
             out.append(doc.problem(path, msg))
     return out
+
+
+def _data_loc(loc: tuple, data: Any) -> tuple:
+    """A pydantic error's location as a path into the data: its union and validator tags
+    (``function-after[...]``) dropped, but a key of the data kept even when it looks like one."""
+    out: list = []
+    node = data
+    for part in loc:
+        if isinstance(node, dict) and part in node:
+            node = node[part]
+        elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
+            node = node[part]
+        elif _is_tag(part):
+            continue
+        else:
+            node = None
+        out.append(part)
+    return tuple(out)
+
+
+def _at(data: Any, path: tuple) -> Any:
+    for part in path:
+        try:
+            data = data[part]
+        except (KeyError, IndexError, TypeError):
+            return None
+    return data
 
 
 def _is_tag(part: Any) -> bool:
