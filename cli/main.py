@@ -303,11 +303,18 @@ def modules() -> None:
 
 
 def _summary_line(doc: str | None, width: int) -> str:
-    """A docstring's first paragraph on one line, shortened at a word (never mid-word) to ``width``."""
-    import textwrap
-
-    para = " ".join(" ".join((doc or "").strip().split("\n\n")[0].split()).split())
-    return textwrap.shorten(para, width=max(width, 30), placeholder=" …")
+    """A docstring's first paragraph on one line, shortened at a space (never inside a word, nor after
+    the hyphen of a compound) to ``width``."""
+    para = " ".join((doc or "").strip().split("\n\n")[0].split())
+    width = max(width, 30)
+    if len(para) <= width:
+        return para
+    out = ""
+    for word in para.split(" "):
+        if len(out) + len(word) + 1 + 2 > width:
+            break
+        out = f"{out} {word}" if out else word
+    return out + " …"
 
 
 @app.command()
