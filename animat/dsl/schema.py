@@ -28,9 +28,22 @@ class ComponentSpec(BaseModel):
         return dict(self.model_extra or {})
 
 
+class LoadSpec(Strict):
+    """Start a module from the state another run's module ended with (animat/preload.py)."""
+
+    run: str = Field(description="the run directory (relative to the scenario file's folder)")
+    module: str | None = Field(None, description="the module's name there (default: this module's name)")
+    cell: int = Field(0, ge=0, description="the sweep cell of a swept source")
+    from_run: int | None = Field(None, ge=0, description="every run starts from this source run (default: run r "
+                                 "from the source's run r)")
+
+
 class ModuleSpec(ComponentSpec):
     inputs: dict[str, str] = Field(default_factory=dict,
                                    description="port -> module.port | world.output | prev(module.port)")
+    load: LoadSpec | None = Field(None, description="start from another run's learned state: {run: DIR, "
+                                  "module: NAME}")
+    frozen: bool = Field(False, description="never learns, in any phase (a behaviour trained once and reused)")
 
     def params(self) -> dict[str, Any]:
         return dict(self.model_extra or {})
@@ -65,6 +78,10 @@ class PhaseSpec(Strict):
     max_steps: int | None = Field(None, ge=1)
     learn: bool = True
     deterministic: bool = False
+    frozen: list[str] = Field(default_factory=list, description="modules that do not learn in this phase "
+                              "(the others learn as learn: says)")
+    commands: dict[str, str] = Field(default_factory=dict, description="world command -> module.port for this "
+                                     "phase (the others as agent.commands)")
     world: dict[str, Any] = Field(default_factory=dict, description="world param overrides")
     stop: list[StopSpec] = Field(default_factory=list)
 
@@ -188,10 +205,11 @@ class FigureSpec(Strict):
     """A figure: learning_curve (a per-trial metric with seed bands), sweep (a metric along a sweep
     axis), bars (a vector metric's components against reference values), probe_curve (recorded
     ports over trials), maze_policy (preferred moves and values of a grid maze, from probes),
-    trajectories (recorded robot poses over the arena drawing)."""
+    trajectories (recorded robot poses over the arena drawing), error_by_chain (a per-trial error metric's
+    quartiles at each value of the per-trial metric named by x, e.g. a way-finder's chain length)."""
 
     kind: Literal["learning_curve", "sweep", "bars", "probe_curve", "maze_policy", "receptive_fields",
-                  "output_map", "response_map", "metric_series", "trajectories"]
+                  "output_map", "response_map", "metric_series", "trajectories", "error_by_chain"]
     metric: str | None = None
     reference: list[float] = Field(default_factory=list, description="bars: the predicted values")
     ports: list[str] = Field(default_factory=list, description="probe_curve: recorded ports to draw")
@@ -208,7 +226,8 @@ class FigureSpec(Strict):
     at: list[int] = Field(default_factory=list, description="receptive_fields: trials to draw (default: the last); "
                           "trajectories: trials, 0-based (default: the first and last recorded)")
     phase: str | None = Field(None, description="output_map, receptive_fields: only probes of this phase")
-    x: str | None = Field(None, description="sweep param on the x axis (kind: sweep)")
+    x: str | None = Field(None, description="sweep param on the x axis (kind: sweep); error_by_chain: the "
+                          "per-trial metric that groups the error (a chain length)")
     series: str | None = Field(None, description="sweep param drawn as one line per value")
     best_over: list[str] = Field(default_factory=list)
     best: Literal["min", "max"] = "min"
@@ -241,7 +260,7 @@ class FigureSpec(Strict):
                 "probe_curve": ["ports"], "maze_policy": ["policy", "values"],
                 "receptive_fields": ["centres", "info"], "output_map": ["points", "output"],
                 "response_map": ["input", "dims", "ranges", "output"], "metric_series": ["metrics", "xs"],
-                "trajectories": ["points"]}[self.kind]
+                "trajectories": ["points"], "error_by_chain": ["metric", "x"]}[self.kind]
         missing = [k for k in need if not getattr(self, k)]
         if missing:
             raise ValueError(f"a {self.kind} figure needs {' and '.join(missing)}")

@@ -46,6 +46,8 @@ def problems(text: str, sets=()) -> list[str]:
     (BASE.replace("runs: 3", "runs: 3\nseed: !!float abc"), "s.yaml:3:7: seed: 'abc' cannot be read as !!float"),
     (BASE.replace("runs: 3", "runs: 3\nseed: !!bool maybe"), "s.yaml:3:7: seed: 'maybe' cannot be read as !!bool"),
     (BASE.replace("runs: 3", "runs: !!int abc"), "s.yaml:2:7: runs: 'abc' cannot be read as !!int"),
+    (BASE.replace("name: small", "name: !!timestamp small"),  # found by the fuzzer: AttributeError
+     "s.yaml:1:7: name: 'small' cannot be read as !!timestamp"),
     (BASE.replace("runs: 3", "runs: !!python/name:os.system 3"),
      "s.yaml:2:7: runs: the tag !!python/name:os.system is not allowed: a scenario holds plain data (strings, "
      "numbers, booleans, null)"),
@@ -178,3 +180,12 @@ def test_parse_value_reads_plain_data_only():
     assert loader_mod.parse_value("[1, 2.5e-3, x]") == [1, 0.0025, "x"]
     with pytest.raises(yaml.YAMLError):
         loader_mod.parse_value("[1, 2")
+
+
+def test_a_key_that_looks_like_a_validator_tag_is_reported():
+    """Found by tests/test_fuzz.py: a key with '[' in it was taken for a pydantic tag (IndexError)."""
+    assert problems("'[': null\n")[-1] == (
+        "s.yaml:1:1: [: unknown key '[' (expected one of: name, about, seed, runs, world, agent, schedule, metrics, "
+        "expect, sweep, plugins, record, figures, quick, tune)")
+    assert problems(BASE.replace("states: 5}", "states: 5, 'a[0]': 1}")) == [
+        "s.yaml:3:39: world.a[0]: unknown key 'a[0]' (expected one of: states, left, right, training_set, max_walk)"]
