@@ -1,4 +1,4 @@
-"""Type names to classes: the registry of worlds, modules and ``use:`` template folders.
+"""Type names to classes: the registry of worlds, modules, figure kinds and ``use:`` template folders.
 
 Built-ins are registered the way plug-ins are: as entry points in ``pyproject.toml``::
 
@@ -7,6 +7,9 @@ Built-ins are registered the way plug-ins are: as entry points in ``pyproject.to
 
     [project.entry-points."animat.worlds"]
     random_walk = "animat.worlds.random_walk:RandomWalk"
+
+    [project.entry-points."animat.figures"]
+    learning_curve = "animat.plots.curves:LearningCurve"
 
     [project.entry-points."animat.templates"]
     animat = "animat.behaviours.templates"      # a package whose folder holds <name>.yaml
@@ -33,12 +36,13 @@ from collections.abc import Iterator, Mapping
 from importlib import metadata
 from pathlib import Path
 
+from .figure import Figure
 from .module import DECLARED, Module
 from .worlds.base import World
 
-GROUPS = {"module": "animat.modules", "world": "animat.worlds"}
+GROUPS = {"module": "animat.modules", "world": "animat.worlds", "figure": "animat.figures"}
 TEMPLATE_GROUP = "animat.templates"
-BASES: dict[str, type] = {"module": Module, "world": World}
+BASES: dict[str, type] = {"module": Module, "world": World, "figure": Figure}
 
 IDENT = r"[A-Za-z_][A-Za-z0-9_]*"
 PLUGIN_TYPE = re.compile(rf"^(?P<module>{IDENT}(?:\.{IDENT})*):(?P<cls>{IDENT})$")
@@ -85,7 +89,7 @@ class Registry(Mapping):
         self._loaded = {}
 
     def names(self) -> list[str]:
-        return sorted(set(self.points()) | set(DECLARED[self.kind]))
+        return sorted(set(self.points()) | set(DECLARED.setdefault(self.kind, {})))
 
     def __iter__(self) -> Iterator[str]:
         return iter(self.names())
@@ -94,7 +98,7 @@ class Registry(Mapping):
         return len(self.names())
 
     def __contains__(self, name: object) -> bool:
-        return isinstance(name, str) and (name in self.points() or name in DECLARED[self.kind])
+        return isinstance(name, str) and (name in self.points() or name in DECLARED.setdefault(self.kind, {}))
 
     def __getitem__(self, name: str) -> type:
         if name in self._loaded:
@@ -103,7 +107,7 @@ class Registry(Mapping):
         if len(eps) > 1:
             raise RegistryError(f"{self.kind} type '{name}' is registered twice: by entry points "
                                 f"{' and '.join(repr(e.value) for e in eps)} ({self.group})")
-        declared = DECLARED[self.kind].get(name)
+        declared = DECLARED.setdefault(self.kind, {}).get(name)
         if not eps:
             if declared is None:
                 raise RegistryError(f"unknown {self.kind} type '{name}'")
@@ -118,7 +122,7 @@ class Registry(Mapping):
         base = BASES[self.kind]
         if not (isinstance(obj, type) and issubclass(obj, base)):
             raise RegistryError(f"entry point {name} = {ep.value!r} ({self.group}) is not a {base.__name__} subclass")
-        declared = DECLARED[self.kind].get(name)  # loading may have run the class's decorator
+        declared = DECLARED.setdefault(self.kind, {}).get(name)  # loading may have run the class's decorator
         if declared is not None and declared is not obj:
             raise RegistryError(f"{self.kind} type '{name}' is registered twice: by entry point {ep.value!r} and "
                                 f"by {declared.__module__}:{declared.__qualname__}")
@@ -142,7 +146,8 @@ class Registry(Mapping):
 
 MODULES = Registry("module")
 WORLDS = Registry("world")
-TABLES = {"module": MODULES, "world": WORLDS}
+FIGURES = Registry("figure")  # figure kinds (animat/figure.py), by the name a figures: entry gives as kind:
+TABLES = {"module": MODULES, "world": WORLDS, "figure": FIGURES}
 
 
 def resolve(kind: str, name: str, plugins: list[str]) -> type:
@@ -203,5 +208,5 @@ def templates() -> dict[str, list[Path]]:
     return out
 
 
-__all__ = ["MODULES", "WORLDS", "Registry", "RegistryError", "resolve", "template_folders",
+__all__ = ["FIGURES", "MODULES", "WORLDS", "Registry", "RegistryError", "resolve", "template_folders",
            "templates"]

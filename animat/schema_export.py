@@ -245,7 +245,7 @@ def scenario_json_schema() -> dict[str, Any]:
     Every ``$ref`` points into the top-level ``$defs``. The result is plain JSON data.
     """
     from .dsl.schema import ScenarioSpec
-    from .registry import MODULES, WORLDS
+    from .registry import FIGURES, MODULES, WORLDS
 
     tables = {"module": MODULES.available(), "world": WORLDS.available()}
     root = _finish(ScenarioSpec.model_json_schema(schema_generator=_Generator))
@@ -277,7 +277,21 @@ def scenario_json_schema() -> dict[str, Any]:
     if "world" in phase:
         phase["world"] = {"$ref": REF + "WorldOverrides", "default": {}}
 
+    # figures: one model per kind, a discriminated union on kind
+    kinds = []
+    for name, cls in sorted(FIGURES.available().items()):
+        sub = cls.model_json_schema(ref_template=REF + "{model}")
+        defs.update(sub.pop("$defs", {}))
+        key = _unique(f"figure.{name}", defs)
+        sub["title"] = f"{name} (figure)"
+        defs[key] = sub
+        kinds.append(key)
+    defs["Figure"] = {"title": "Figure", "oneOf": [{"$ref": REF + k} for k in kinds],
+                      "discriminator": {"propertyName": "kind",
+                                        "mapping": {k.split(".", 1)[1]: REF + k for k in kinds}},
+                      "description": f"a figure: its kind and the kind's keys (kinds: {', '.join(FIGURES.names())})"}
     _walk_refs(defs, lambda r: REF + "Module" if r == REF + "ModuleSpec" else r)
+    _walk_refs(root, lambda r: REF + "Figure" if r == REF + "FigureSpec" else r)
     world = root.get("properties", {}).get("world", {})
     root["properties"]["world"] = {"$ref": REF + "World",
                                    "description": "the environment: its type and params"}

@@ -172,3 +172,26 @@ def test_bad_plugin_names_are_exit_2_with_a_located_message(tmp_path, plugins, t
     assert proc.returncode == 2, proc.stderr
     assert "Traceback" not in proc.stderr
     assert proc.stderr.splitlines()[0] == message.replace("s.yaml", str(path))
+
+
+def test_every_figure_kind_is_a_figure_model_named_by_its_entry_point():
+    from typing import get_args
+
+    from animat.figure import Figure
+
+    kinds = registry.FIGURES.available()
+    assert len(kinds) >= 10
+    for name, cls in kinds.items():
+        assert issubclass(cls, Figure) and get_args(cls.model_fields["kind"].annotation) == (name,)
+        assert cls.source in ("table", "summary", "probes", "run_dir")
+
+
+def test_an_unknown_figure_kind_is_a_located_error():
+    from animat.dsl import ScenarioError, load_scenario_text
+
+    text = PLUGIN_SCENARIO.format(plugins="[]", type="onehot") + "figures: [{kind: learning_curv, metric: trials}]\n"
+    with pytest.raises(ScenarioError) as info:
+        load_scenario_text(text, "s.yaml")
+    kinds = ", ".join(registry.FIGURES.names())
+    assert str(info.value) == (f"s.yaml:7:18: figures[0].kind: unknown figure kind 'learning_curv'; did you mean "
+                               f"'learning_curve'? (kinds: {kinds})")

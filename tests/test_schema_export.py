@@ -152,3 +152,16 @@ def test_cli_schema(tmp_path: Path, schema: dict) -> None:
     out = tmp_path / "scenario.schema.json"
     assert CliRunner().invoke(app, ["schema", "--out", str(out)]).exit_code == 0
     assert json.loads(out.read_text()) == schema
+
+
+def test_figures_are_a_discriminated_union_over_the_kinds(schema: dict) -> None:
+    from animat.registry import FIGURES
+
+    figures = schema["properties"]["figures"]
+    assert _deref(schema, figures["items"]) is schema["$defs"]["Figure"]
+    union = schema["$defs"]["Figure"]
+    assert union["discriminator"]["propertyName"] == "kind"
+    assert set(union["discriminator"]["mapping"]) == set(FIGURES.names())
+    sweep = _deref(schema, {"$ref": union["discriminator"]["mapping"]["sweep"]})
+    assert {"metric", "x"} <= set(sweep["required"]) and sweep["additionalProperties"] is False
+

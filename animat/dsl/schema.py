@@ -181,76 +181,15 @@ def _record(v: Any) -> Any:
     return {"port": v} if isinstance(v, str) else v
 
 
-class FigureSpec(Strict):
-    """A figure: learning_curve (a per-trial metric with seed bands), sweep (a metric along a sweep
-    axis), bars (a vector metric's components against reference values), probe_curve (recorded
-    ports over trials), maze_policy (preferred moves and values of a grid maze, from probes),
-    trajectories (recorded robot poses over the arena drawing)."""
+class FigureSpec(BaseModel):
+    """A figure: ``kind`` plus the kind's own keys, validated later by the kind's model (one pydantic
+    model per kind, :class:`animat.figure.Figure`; the kinds are listed in docs/scenario-language.md)."""
 
-    kind: Literal["learning_curve", "sweep", "bars", "probe_curve", "maze_policy", "receptive_fields",
-                  "output_map", "response_map", "metric_series", "trajectories"]
-    metric: str | None = None
-    reference: list[float] = Field(default_factory=list, description="bars: the predicted values")
-    ports: list[str] = Field(default_factory=list, description="probe_curve: recorded ports to draw")
-    policy: str | None = Field(None, description="maze_policy: recorded (cells, 4) preferences port")
-    values: str | None = Field(None, description="maze_policy: recorded (cells,) values port")
-    run: int = Field(0, ge=0, description="maze_policy, receptive_fields, output_map: which run to draw")
-    centres: str | None = Field(None, description="receptive_fields: recorded (M, N) centres port")
-    info: str | None = Field(None, description="receptive_fields: recorded (M, N, N) information matrices port")
-    weights: str | None = Field(None, description="receptive_fields: recorded (M,) output weights (shown as σ(w))")
-    points: str | None = Field(None, description="receptive_fields: recorded input points drawn behind; "
-                               "output_map: the recorded inputs; trajectories: the recorded pose")
-    output: str | None = Field(None, description="output_map: the recorded output at each input; "
-                               "trajectories: a recorded collision flag, marked on the path")
-    at: list[int] = Field(default_factory=list, description="receptive_fields: trials to draw (default: the last); "
-                          "trajectories: trials, 0-based (default: the first and last recorded)")
-    phase: str | None = Field(None, description="output_map, receptive_fields: only probes of this phase")
-    x: str | None = Field(None, description="sweep param on the x axis (kind: sweep)")
-    series: str | None = Field(None, description="sweep param drawn as one line per value")
-    best_over: list[str] = Field(default_factory=list)
-    best: Literal["min", "max"] = "min"
-    title: str = ""
-    file: str | None = None
-    ylim: list[float] | None = Field(None, min_length=2, max_length=2, description="[low, high] of the y axis")
-    log: bool = Field(False, description="learning_curve, metric_series: a logarithmic y axis")
-    metrics: list[str] = Field(default_factory=list, description="metric_series: scalar metrics read as one curve")
-    xs: list[float] = Field(default_factory=list, description="metric_series: the x of each metric")
-    xlabel: str = Field("", description="metric_series: the x axis label")
-    ylabel: str = Field("", description="metric_series: the y axis label")
-    shade: Literal["sigmoid", "signed"] = Field(
-        "sigmoid", description="receptive_fields: colour each unit by σ(w) (a logistic output), or by w/max|w| "
-        "(weights of any scale, e.g. an ASE's), labelled with w")
-    input: str | None = Field(None, description="response_map: the port the grid replaces (world.state, a module's)")
-    dims: list[int] = Field(default_factory=list, description="response_map: the two components of input swept; "
-                            "receptive_fields: the two input dimensions to project on (default [0, 1])")
-    ranges: list[list[float]] = Field(default_factory=list, description="response_map: [low, high] of each; "
-                                      "receptive_fields: the axes' [low, high] (default: the world's box, or the "
-                                      "fields ±2 sd)")
-    fixed: list[float] = Field(default_factory=list, description="response_map: the other components (default 0)")
-    grid: int = Field(41, ge=2, le=201, description="response_map: points along each axis")
-    component: int = Field(0, ge=0, description="response_map: which component of output to draw")
-    labels: list[str] = Field(default_factory=list, description="response_map: the two axis labels")
+    model_config = ConfigDict(extra="allow")
+    kind: str = Field(description="a registered figure kind (animat.figures entry points)")
 
-    @model_validator(mode="after")
-    def _needs(self) -> FigureSpec:
-        need = {"learning_curve": ["metric"], "sweep": ["metric", "x"], "bars": ["metric"],
-                "probe_curve": ["ports"], "maze_policy": ["policy", "values"],
-                "receptive_fields": ["centres", "info"], "output_map": ["points", "output"],
-                "response_map": ["input", "dims", "ranges", "output"], "metric_series": ["metrics", "xs"],
-                "trajectories": ["points"]}[self.kind]
-        missing = [k for k in need if not getattr(self, k)]
-        if missing:
-            raise ValueError(f"a {self.kind} figure needs {' and '.join(missing)}")
-        if self.kind == "metric_series" and len(self.metrics) != len(self.xs):
-            raise ValueError(f"a metric_series figure needs one x per metric ({len(self.metrics)} metrics, "
-                             f"{len(self.xs)} xs)")
-        if self.kind == "receptive_fields" and self.ranges and (len(self.ranges) != 2
-                                                                or any(len(r) != 2 for r in self.ranges)):
-            raise ValueError("a receptive_fields figure's ranges are two [low, high] pairs")
-        if self.kind == "response_map" and (len(self.dims) != 2 or len(self.ranges) != 2
-                                            or any(len(r) != 2 for r in self.ranges)):
-            raise ValueError("a response_map figure needs two dims and two [low, high] ranges")
-        return self
+    def data(self) -> dict[str, Any]:
+        return {"kind": self.kind, **(self.model_extra or {})}
 
 
 NAME = r"^[A-Za-z0-9][A-Za-z0-9_.-]*$"

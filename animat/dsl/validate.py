@@ -38,6 +38,7 @@ class Scenario:
     module_params: dict[str, BaseModel]
     graph: Graph
     cells: list[dict[str, Any]] = field(default_factory=list)  # sweep grid: path -> value
+    figures: list = field(default_factory=list)  # validated figures (animat.figure.Figure), one per entry
 
     @property
     def name(self) -> str:
@@ -168,12 +169,16 @@ def validate(doc: Document, axes: list[str] | None = None) -> Scenario:
     modules = {n: module_classes[n](n, module_params[n]) for n in module_classes}
     graph, gproblems = build_graph(world, modules, spec.agent, doc)
     problems += gproblems
+    figures: list = []
     if graph is not None:
-        problems += _check_refs(spec, graph, world_cls, doc, list(spec.sweep) if axes is None else axes)
+        axes = list(spec.sweep) if axes is None else axes
+        problems += _check_refs(spec, graph, world_cls, doc, axes)
+        figures, fproblems = _check_figures(spec, graph, world_cls, doc, axes)
+        problems += fproblems
     if problems:
         raise ScenarioError(problems)
     scenario = Scenario(doc, spec, world_cls, world_params, phase_world_params, module_classes,
-                        module_params, graph)
+                        module_params, graph, figures=figures)
     if spec.sweep:
         scenario.cells = _cells(scenario, doc)
     return scenario
@@ -222,10 +227,10 @@ def _params(cls, raw: dict, doc: Document, path: tuple, problems: list, only: se
         return None
 
 
-def _check_refs(spec: ScenarioSpec, graph: Graph, world_cls, doc: Document, axes: list[str]) -> list[Problem]:
+def _port_checker(graph: Graph, doc: Document, problems: list[Problem]):
+    """``port(text, path, scalar=False)``: the shape of the port ``text`` names, or None after
+    reporting at ``path`` why it names none (or is not the scalar asked for)."""
     from ..graph import parse_ref
-
-    problems = []
 
     def port(text: str, path: tuple, scalar: bool = False):
         ref = parse_ref(text)
@@ -241,6 +246,13 @@ def _check_refs(spec: ScenarioSpec, graph: Graph, world_cls, doc: Document, axes
             problems.append(doc.problem(path, f"'{text}' has shape {graph.shapes[key]}; a scalar per run is needed"))
         return graph.shapes[key]
 
+    return port
+
+
+def _check_refs(spec: ScenarioSpec, graph: Graph, world_cls, doc: Document, axes: list[str]) -> list[Problem]:
+    """The references of metrics, records, stop criteria and expectations (figures: _check_figures)."""
+    problems: list[Problem] = []
+    port = _port_checker(graph, doc, problems)
     seen: set = set()
     for i, m in enumerate(spec.metrics):
         path = ("metrics", i)
@@ -299,50 +311,44 @@ def _check_refs(spec: ScenarioSpec, graph: Graph, world_cls, doc: Document, axes
             if key not in axes:
                 problems.append(doc.problem(path, f"'{key}' is not a sweep axis{suggest(key, axes)}"
                                             f" (sweep: {', '.join(axes) or 'none'})"))
-    recorded = {r.port for r in spec.record}
-    for i, f in enumerate(spec.figures):
-        path = ("figures", i)
-        if f.kind == "bars" and f.metric in metric_names:
-            problems.append(doc.problem(path + ("metric",), f"a bars figure draws a vector metric; '{f.metric}' "
-                                        "is a scalar"))
-        if f.kind in ("maze_policy", "trajectories") and f.kind not in world_cls.capabilities:
-            has = ", ".join(sorted(world_cls.capabilities)) or "none"
-            problems.append(doc.problem(path, f"a {f.kind} figure needs a world with the capability '{f.kind}' "
-                                        f"({world_cls.type_name} has {has})"))
-        if f.metric and f.metric not in metric_names and not (
-                f.kind == "bars" and any(n.startswith(f.metric + "[") for n in metric_names)):
-            hint = suggest(f.metric, metric_names)
-            problems.append(doc.problem(path + ("metric",), f"unknown metric '{f.metric}'{hint}"))
-        for key in [k for k in (f.x, f.series, *f.best_over) if k]:
-            if key not in axes:
-                problems.append(doc.problem(path, f"'{key}' is not a sweep axis{suggest(key, axes)}"))
-        named = [(k, getattr(f, k)) for k in ("policy", "values", "centres", "info", "weights", "points", "output")
-                 if not (f.kind == "response_map" and k == "output")]
-        for j, name in enumerate(f.metrics):
-            if name not in metric_names:
-                problems.append(doc.problem(path + ("metrics", j), f"unknown metric '{name}'"
-                                            f"{suggest(name, metric_names)}"))
-        if f.kind == "receptive_fields" and f.dims and f.centres:
-            shape = port(f.centres, path + ("centres",))
-            if shape is not None and (len(f.dims) != 2 or len(shape) != 2 or any(not 0 <= d < shape[-1]
-                                                                                for d in f.dims)):
-                problems.append(doc.problem(path + ("dims",), f"two of the {shape[-1]} input dimensions of "
-                                            f"'{f.centres}' expected"))
-        if f.kind == "response_map":  # live ports of the rebuilt agent, not recordings
-            shape = port(f.input, path + ("input",)) if f.input else None
-            if shape is not None and (len(shape) != 1 or any(not 0 <= d < shape[0] for d in f.dims)):
-                problems.append(doc.problem(path + ("dims",), f"'{f.input}' has shape {shape}: dims must index "
-                                            "its one axis"))
-            elif shape is not None and f.fixed and len(f.fixed) != shape[0]:
-                problems.append(doc.problem(path + ("fixed",), f"{shape[0]} numbers expected"))
-            if f.output:
-                port(f.output, path + ("output",))
-        for key, p in [*((("ports", j), p) for j, p in enumerate(f.ports)), *(((k,), p) for k, p in named)]:
-            if p and p not in recorded:
-                problems.append(doc.problem(path + key, f"'{p}' is not recorded; add it to record:"))
-        if f.phase and f.phase not in phases:
-            problems.append(doc.problem(path + ("phase",), f"unknown phase '{f.phase}'{suggest(f.phase, phases)}"))
     return problems
+
+
+def _check_figures(spec: ScenarioSpec, graph: Graph, world_cls, doc: Document,
+                   axes: list[str]) -> tuple[list, list[Problem]]:
+    """Each ``figures:`` entry validated by its kind's model, then checked by the kind itself
+    (:class:`animat.figure.Figure`): the validated figures, and the problems."""
+    from ..figure import FigureContext
+    from ..registry import FIGURES, RegistryError
+    from .columns import metric_columns
+
+    problems: list[Problem] = []
+    port = _port_checker(graph, doc, problems)
+    metric_names = [c.name for c in metric_columns(spec, graph.shapes, tuple(world_cls.events))]
+    phases = [p.name for p in spec.schedule.phases]
+    recorded = {r.port for r in spec.record}
+    figures = []
+    for i, entry in enumerate(spec.figures):
+        path = ("figures", i)
+        if entry.kind not in FIGURES:
+            kinds = FIGURES.names()
+            problems.append(doc.problem(path + ("kind",), f"unknown figure kind '{entry.kind}'"
+                                        f"{suggest(entry.kind, kinds)} (kinds: {', '.join(kinds)})"))
+            continue
+        try:
+            cls = FIGURES[entry.kind]
+        except RegistryError as exc:
+            problems.append(doc.problem(path + ("kind",), str(exc)))
+            continue
+        try:
+            fig = cls.model_validate(entry.data())
+        except ValidationError as exc:
+            problems.extend(pydantic_problems(exc, doc, path, cls))
+            continue
+        fig.check(FigureContext(doc, path, port, metric_names, recorded, axes, phases, world_cls.type_name,
+                                frozenset(world_cls.capabilities), problems))
+        figures.append(fig)
+    return figures, problems
 
 
 def _cells(scenario: Scenario, doc: Document) -> list[dict[str, Any]]:

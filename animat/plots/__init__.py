@@ -1,4 +1,7 @@
-"""Figures, one file per family; :func:`draw_figures` draws what a scenario asks for."""
+"""Figures, one file per family; :func:`draw_figures` draws what a scenario asks for.
+
+Each figure kind is a pydantic model with its own ``check`` and ``draw`` (:mod:`animat.figure`),
+defined beside the drawing code it calls and registered as an ``animat.figures`` entry point."""
 
 from __future__ import annotations
 
@@ -13,37 +16,21 @@ def draw_figures(scenario, merged: dict, summary: dict, figdir: Path, probes: di
     import matplotlib
 
     matplotlib.use("Agg")
-    from ..dsl.schema import FigureSpec
+    from ..registry import FIGURES
 
-    specs = list(scenario.spec.figures)
-    if not specs and not scenario.cells:
-        specs = [FigureSpec(kind="learning_curve", metric="trial_steps")]
+    figures = list(scenario.figures)
+    if not figures and not scenario.cells:
+        figures = [FIGURES["learning_curve"](kind="learning_curve", metric="trial_steps")]
     figdir.mkdir(parents=True, exist_ok=True)
+    # each kind draws from what it needs: the per-trial table, the summary, the probes, or the run dir
+    sources = {"table": merged, "summary": summary, "probes": probes or {}, "run_dir": figdir.parent}
     names = []
-    for i, f in enumerate(specs):
-        name = f.file or f"{i:02d}-{f.kind}-{f.metric or 'probes'}.png"
+    for i, f in enumerate(figures):
+        name = f.file or f.default_file(i)
         try:
-            _draw(scenario, merged, summary, probes or {}, f, figdir / name)
+            f.draw(scenario, sources[f.source], figdir / name)
         except Exception as exc:
             print(f"animat: figure {name} was not drawn: {type(exc).__name__}: {exc}", file=sys.stderr)
             continue
         names.append(name)
     return names
-
-
-def _draw(scenario, merged: dict, summary: dict, probes: dict, f, path: Path) -> None:
-    from .arena import trajectories
-    from .bars import bars
-    from .curves import learning_curve, metric_series, probe_curve, sweep_curve
-    from .fields import output_map, receptive_fields
-    from .maze import maze_policy
-    from .response import response_map
-
-    # each kind draws from what it needs: the per-trial table, the summary, the probes, or the run dir
-    data = {"learning_curve": (learning_curve, merged), "sweep": (sweep_curve, summary), "bars": (bars, summary),
-            "metric_series": (metric_series, summary), "probe_curve": (probe_curve, probes),
-            "maze_policy": (maze_policy, probes), "receptive_fields": (receptive_fields, probes),
-            "output_map": (output_map, probes), "trajectories": (trajectories, probes),
-            "response_map": (response_map, path.parent.parent)}
-    draw, source = data[f.kind]
-    draw(scenario, source, f, path)

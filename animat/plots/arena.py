@@ -11,9 +11,12 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import ClassVar, Literal
 
 import numpy as np
+from pydantic import Field
 
+from ..figure import Figure, FigureContext
 from .curves import _save
 
 
@@ -173,3 +176,25 @@ def replay(scenario, probes: dict, out: Path, trial: int, run: int = 0, phase: s
     anim.save(str(out), writer=writer)
     plt.close(fig)
     return len(poses)
+
+
+class Trajectories(Figure):
+    """Recorded robot poses over the drawing of their trial's layout, collisions marked."""
+
+    kind: Literal["trajectories"]
+    source: ClassVar[str] = "probes"
+    points: str = Field(description="the recorded pose")
+    output: str | None = Field(None, description="a recorded collision flag, marked on the path")
+    at: list[int] = Field(default_factory=list, description="trials, 0-based (default: the first and last "
+                          "recorded)")
+    run: int = Field(0, ge=0, description="which run to draw")
+    phase: str | None = Field(None, description="only probes of this phase")
+
+    def check(self, ctx: FigureContext) -> None:
+        ctx.needs("trajectories", self.kind)
+        ctx.recorded_port(self.points, ("points",))
+        ctx.recorded_port(self.output, ("output",))
+        ctx.phase(self.phase)
+
+    def draw(self, scenario, data, path: Path) -> None:
+        trajectories(scenario, data, self, path)

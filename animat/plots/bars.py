@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import ClassVar, Literal
 
 import numpy as np
+from pydantic import Field
 
+from ..figure import Figure, FigureContext
 from .curves import _save, cell_label
 
 
@@ -31,3 +34,21 @@ def bars(scenario, summary: dict, f, path: Path) -> None:
     ax.set_title(f.title or f"{scenario.name}: {f.metric}")
     ax.legend(fontsize=8)
     _save(fig, path)
+
+
+class Bars(Figure):
+    """A vector metric's components (one bar per component and sweep cell) against predicted values."""
+
+    kind: Literal["bars"]
+    source: ClassVar[str] = "summary"
+    metric: str = Field(description="a vector metric (a port of shape (k,))")
+    reference: list[float] = Field(default_factory=list, description="the predicted values")
+
+    def check(self, ctx: FigureContext) -> None:
+        if self.metric in ctx.metric_names:
+            ctx.problem(("metric",), f"a bars figure draws a vector metric; '{self.metric}' is a scalar")
+        elif not any(n.startswith(self.metric + "[") for n in ctx.metric_names):
+            ctx.metric(self.metric, ("metric",))
+
+    def draw(self, scenario, data, path: Path) -> None:
+        bars(scenario, data, self, path)

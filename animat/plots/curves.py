@@ -4,9 +4,12 @@ from __future__ import annotations
 
 import io
 from pathlib import Path
+from typing import ClassVar, Literal
 
 import numpy as np
+from pydantic import Field, model_validator
 
+from ..figure import Figure, FigureContext
 from ..metrics import best_index, short_names, stat
 
 
@@ -227,3 +230,86 @@ def metric_series(scenario, summary: dict, f, path: Path) -> None:
         ax.set_yscale("log")
     _save(fig, path)
 
+
+
+# ----------------------------------------------------------------------------- figure kinds
+
+YLIM = Field(None, min_length=2, max_length=2, description="[low, high] of the y axis")
+
+
+class LearningCurve(Figure):
+    """A per-trial metric, mean over runs with a band of ±1 sd, one line per sweep cell."""
+
+    kind: Literal["learning_curve"]
+    metric: str = Field(description="a per-trial metric")
+    ylim: list[float] | None = YLIM
+    log: bool = Field(False, description="a logarithmic y axis")
+
+    def check(self, ctx: FigureContext) -> None:
+        ctx.metric(self.metric, ("metric",))
+
+    def draw(self, scenario, data, path: Path) -> None:
+        learning_curve(scenario, data, self, path)
+
+
+class Sweep(Figure):
+    """A metric along a sweep axis (mean and sd over runs), one line per value of ``series``."""
+
+    kind: Literal["sweep"]
+    source: ClassVar[str] = "summary"
+    metric: str
+    x: str = Field(description="the sweep param on the x axis")
+    series: str | None = Field(None, description="a sweep param drawn as one line per value")
+    best_over: list[str] = Field(default_factory=list, description="sweep params minimised (best) away")
+    best: Literal["min", "max"] = "min"
+    ylim: list[float] | None = YLIM
+
+    def check(self, ctx: FigureContext) -> None:
+        ctx.metric(self.metric, ("metric",))
+        for axis in (self.x, self.series, *self.best_over):
+            ctx.axis(axis)
+
+    def draw(self, scenario, data, path: Path) -> None:
+        sweep_curve(scenario, data, self, path)
+
+
+class ProbeCurve(Figure):
+    """Recorded ports over trials."""
+
+    kind: Literal["probe_curve"]
+    source: ClassVar[str] = "probes"
+    ports: list[str] = Field(min_length=1, description="recorded ports to draw")
+
+    def check(self, ctx: FigureContext) -> None:
+        for j, port in enumerate(self.ports):
+            ctx.recorded_port(port, ("ports", j))
+
+    def draw(self, scenario, data, path: Path) -> None:
+        probe_curve(scenario, data, self, path)
+
+
+class MetricSeries(Figure):
+    """Scalar metrics read as one curve over given x positions (e.g. a score after N trials)."""
+
+    kind: Literal["metric_series"]
+    source: ClassVar[str] = "summary"
+    metrics: list[str] = Field(min_length=1, description="scalar metrics read as one curve")
+    xs: list[float] = Field(description="the x of each metric")
+    xlabel: str = Field("", description="the x axis label")
+    ylabel: str = Field("", description="the y axis label")
+    log: bool = Field(False, description="a logarithmic y axis")
+    ylim: list[float] | None = YLIM
+
+    @model_validator(mode="after")
+    def _one_x_each(self) -> MetricSeries:
+        if len(self.metrics) != len(self.xs):
+            raise ValueError(f"a metric_series figure needs one x per metric ({len(self.metrics)} metrics, "
+                             f"{len(self.xs)} xs)")
+        return self
+
+    def check(self, ctx: FigureContext) -> None:
+        for j, name in enumerate(self.metrics):
+            ctx.metric(name, ("metrics", j))
+
+    def draw(self, scenario, data, path: Path) -> None:
+        metric_series(scenario, data, self, path)

@@ -4,9 +4,12 @@ map of an immediate task over its input box (fig. 4.12), from recorded probes.""
 from __future__ import annotations
 
 from pathlib import Path
+from typing import ClassVar, Literal
 
 import numpy as np
+from pydantic import Field, model_validator
 
+from ..figure import Figure, FigureContext
 from .curves import _save, cell_label
 
 
@@ -131,3 +134,64 @@ def output_map(scenario, probes: dict, f, path: Path) -> None:
         ax.set_title(cell_label(params, scenario.spec.sweep) or "output", fontsize=8)
     fig.suptitle(f.title or f"{scenario.name}: output over the inputs (run {f.run})")
     _save(fig, path)
+
+
+class ReceptiveFields(Figure):
+    """GBF units' receptive fields as ellipses at recorded trials (thesis figs. 4.6, 4.7, 4.11, 4.13)."""
+
+    kind: Literal["receptive_fields"]
+    source: ClassVar[str] = "probes"
+    centres: str = Field(description="recorded (M, N) centres port")
+    info: str = Field(description="recorded (M, N, N) information matrices port")
+    weights: str | None = Field(None, description="recorded (M,) output weights (shown as σ(w))")
+    points: str | None = Field(None, description="recorded input points drawn behind")
+    run: int = Field(0, ge=0, description="which run to draw")
+    at: list[int] = Field(default_factory=list, description="trials to draw (default: the last)")
+    phase: str | None = Field(None, description="only probes of this phase")
+    shade: Literal["sigmoid", "signed"] = Field(
+        "sigmoid", description="colour each unit by σ(w) (a logistic output), or by w/max|w| "
+        "(weights of any scale, e.g. an ASE's), labelled with w")
+    dims: list[int] = Field(default_factory=list, description="the two input dimensions to project on "
+                            "(default [0, 1])")
+    ranges: list[list[float]] = Field(default_factory=list, description="the axes' [low, high] (default: the "
+                                      "world's box, or the fields ±2 sd)")
+    labels: list[str] = Field(default_factory=list, description="the two axis labels")
+
+    @model_validator(mode="after")
+    def _two_ranges(self) -> ReceptiveFields:
+        if self.ranges and (len(self.ranges) != 2 or any(len(r) != 2 for r in self.ranges)):
+            raise ValueError("a receptive_fields figure's ranges are two [low, high] pairs")
+        return self
+
+    def check(self, ctx: FigureContext) -> None:
+        if self.dims:
+            shape = ctx.port(self.centres, ctx.path + ("centres",))
+            if shape is not None and (len(self.dims) != 2 or len(shape) != 2
+                                      or any(not 0 <= d < shape[-1] for d in self.dims)):
+                n = shape[-1] if shape else 0
+                ctx.problem(("dims",), f"two of the {n} input dimensions of '{self.centres}' expected")
+        for key in ("centres", "info", "weights", "points"):
+            ctx.recorded_port(getattr(self, key), (key,))
+        ctx.phase(self.phase)
+
+    def draw(self, scenario, data, path: Path) -> None:
+        receptive_fields(scenario, data, self, path)
+
+
+class OutputMap(Figure):
+    """An immediate task's recorded output at each recorded input over its input box (thesis fig. 4.12)."""
+
+    kind: Literal["output_map"]
+    source: ClassVar[str] = "probes"
+    points: str = Field(description="the recorded inputs")
+    output: str = Field(description="the recorded output at each input")
+    run: int = Field(0, ge=0, description="which run to draw")
+    phase: str | None = Field(None, description="only probes of this phase")
+
+    def check(self, ctx: FigureContext) -> None:
+        ctx.recorded_port(self.points, ("points",))
+        ctx.recorded_port(self.output, ("output",))
+        ctx.phase(self.phase)
+
+    def draw(self, scenario, data, path: Path) -> None:
+        output_map(scenario, data, self, path)

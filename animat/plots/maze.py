@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import ClassVar, Literal
 
 import numpy as np
+from pydantic import Field
 
+from ..figure import Figure, FigureContext
 from .curves import _save
 
 ARROWS = ((0, 0.35), (0.35, 0), (0, -0.35), (-0.35, 0))  # N, E, S, W in plot (x, y)
@@ -66,3 +69,21 @@ def maze_policy(scenario, probes: dict, f, path: Path) -> None:
         ax3.set_yticks([])
     fig.suptitle(f.title or f"{scenario.name}: policy and evaluations (run {f.run}, last trial)")
     _save(fig, path)
+
+
+class MazePolicy(Figure):
+    """Preferred moves and values of a grid maze at the last recorded trial (thesis figs. 3.3, 3.4)."""
+
+    kind: Literal["maze_policy"]
+    source: ClassVar[str] = "probes"
+    policy: str = Field(description="recorded (cells, 4) preferences port")
+    values: str = Field(description="recorded (cells,) values port")
+    run: int = Field(0, ge=0, description="which run to draw")
+
+    def check(self, ctx: FigureContext) -> None:
+        ctx.needs("maze_policy", self.kind)
+        ctx.recorded_port(self.policy, ("policy",))
+        ctx.recorded_port(self.values, ("values",))
+
+    def draw(self, scenario, data, path: Path) -> None:
+        maze_policy(scenario, data, self, path)

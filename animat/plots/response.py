@@ -11,9 +11,12 @@ the chosen output port is read. Nothing is written back to the run.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import ClassVar, Literal
 
 import numpy as np
+from pydantic import Field, model_validator
 
+from ..figure import Figure, FigureContext
 from ..rundir import CHECKPOINTS, Checkpoint, RunDir, plan_jobs
 from .curves import _save
 
@@ -102,3 +105,36 @@ def _checkpoint_of(scenario, rd: RunDir, run: int) -> tuple[Checkpoint, list[int
         if job.cell == 0 and run in job.runs and rd.checkpoint(job).exists():
             return rd.read_checkpoint(job), list(job.runs)
     raise FileNotFoundError(f"no checkpoint in {rd.path / CHECKPOINTS} holds run {run}")
+
+
+class ResponseMap(Figure):
+    """What the trained agent outputs over a grid of two components of one of its inputs."""
+
+    kind: Literal["response_map"]
+    source: ClassVar[str] = "run_dir"  # live ports of the rebuilt agent, not recordings
+    input: str = Field(description="the port the grid replaces (world.state, a module's)")
+    dims: list[int] = Field(description="the two components of input swept")
+    ranges: list[list[float]] = Field(description="[low, high] of each")
+    output: str = Field(description="the port read at each grid point")
+    fixed: list[float] = Field(default_factory=list, description="the other components (default 0)")
+    grid: int = Field(41, ge=2, le=201, description="points along each axis")
+    component: int = Field(0, ge=0, description="which component of output to draw")
+    labels: list[str] = Field(default_factory=list, description="the two axis labels")
+    run: int = Field(0, ge=0, description="which run to draw")
+
+    @model_validator(mode="after")
+    def _two_dims(self) -> ResponseMap:
+        if len(self.dims) != 2 or len(self.ranges) != 2 or any(len(r) != 2 for r in self.ranges):
+            raise ValueError("a response_map figure needs two dims and two [low, high] ranges")
+        return self
+
+    def check(self, ctx: FigureContext) -> None:
+        shape = ctx.port(self.input, ctx.path + ("input",))
+        if shape is not None and (len(shape) != 1 or any(not 0 <= d < shape[0] for d in self.dims)):
+            ctx.problem(("dims",), f"'{self.input}' has shape {shape}: dims must index its one axis")
+        elif shape is not None and self.fixed and len(self.fixed) != shape[0]:
+            ctx.problem(("fixed",), f"{shape[0]} numbers expected")
+        ctx.port(self.output, ctx.path + ("output",))
+
+    def draw(self, scenario, data, path: Path) -> None:
+        response_map(scenario, data, self, path)

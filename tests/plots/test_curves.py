@@ -5,9 +5,8 @@ from types import SimpleNamespace
 import matplotlib
 import pytest
 
-from animat.dsl.schema import FigureSpec
 from animat.metrics import short_names, where_text
-from animat.plots.curves import metric_series
+from animat.plots.curves import MetricSeries, metric_series
 
 matplotlib.use("Agg")
 
@@ -19,7 +18,7 @@ def _m(mean, half):
 def test_one_line_per_cell_at_the_given_xs(tmp_path):
     import matplotlib.pyplot as plt
 
-    f = FigureSpec(kind="metric_series", metrics=["a", "b", "c"], xs=[0, 10, 40])
+    f = MetricSeries(kind="metric_series", metrics=["a", "b", "c"], xs=[0, 10, 40])
     summary = {"cells": [{"params": {"x.lr": 0.1}, "metrics": {"a": _m(0.5, 0.1), "b": _m(0.7, 0.1), "c": _m(0.9, 0)}},
                          {"params": {"x.lr": 0.2}, "metrics": {"a": _m(0.4, 0.1), "c": _m(0.8, 0.0)}}]}
     drawn = []
@@ -37,7 +36,7 @@ def test_one_line_per_cell_at_the_given_xs(tmp_path):
 
 def test_needs_an_x_per_metric():
     with pytest.raises(ValueError, match=r"one x per metric \(2 metrics, 1 xs\)"):
-        FigureSpec(kind="metric_series", metrics=["a", "b"], xs=[1])
+        MetricSeries(kind="metric_series", metrics=["a", "b"], xs=[1])
 
 
 def test_short_names_tell_keys_apart():

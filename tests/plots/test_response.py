@@ -6,8 +6,7 @@ import numpy as np
 import pytest
 
 from animat.dsl import ScenarioError, load_scenario
-from animat.dsl.schema import FigureSpec
-from animat.plots.response import evaluate_grid
+from animat.plots.response import ResponseMap, evaluate_grid
 from animat.runs import load_npz, new_run_dir, run_scenario
 
 SCENARIO = textwrap.dedent("""\
@@ -37,7 +36,7 @@ def test_the_grid_is_the_trained_linear_function(tmp_path):
     outcome = run_scenario(scenario, {"file": str(path), "text": SCENARIO}, out, workers=1)
     assert outcome.status == "complete"
     assert (out / "figures" / "value.png").stat().st_size > 0
-    f = scenario.spec.figures[0]
+    f = scenario.figures[0]
     xs, ys, v = evaluate_grid(scenario, out, f)
     state = load_npz(out / "checkpoints" / "job-0000.npz")
     w = state["critic/state/v"][1] if "critic/state/v" in state else state["critic/out/weights"][1]
@@ -64,4 +63,4 @@ def test_bad_ports_and_dims_are_located(tmp_path):
 
 def test_needs_two_ranges():
     with pytest.raises(ValueError, match="two dims and two"):
-        FigureSpec(kind="response_map", input="world.state", dims=[2], ranges=[[0, 1]], output="a.b")
+        ResponseMap(kind="response_map", input="world.state", dims=[2], ranges=[[0, 1]], output="a.b")
