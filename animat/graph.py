@@ -58,19 +58,42 @@ def _fmt(shape: tuple) -> str:
     return "(" + ", ".join(str(s) for s in shape) + ("," if len(shape) == 1 else "") + ")"
 
 
-def build_graph(world, modules: dict, agent_spec, doc) -> tuple[Graph | None, list[Problem]]:
-    """Check the wiring of ``modules`` (name -> component instance) against ``world``."""
-    problems: list[Problem] = []
-    at = doc.problem
-    mpath = ("agent", "modules")
-    shapes: dict[tuple[str, str], tuple] = {}
-    dtypes: dict[tuple[str, str], object] = {}
-    wdims = world.dims({})
-    for port, spec in world.outputs.items():
-        shapes[("world", port)] = tuple(wdims[s] if isinstance(s, str) else s for s in spec.shape)
-        dtypes[("world", port)] = spec.dtype
+MODULES_PATH = ("agent", "modules")
 
-    def check_ref(text, path, what) -> Ref | None:
+
+def build_graph(world, modules: dict, agent_spec, doc) -> tuple[Graph | None, list[Problem]]:
+    """Check the wiring of ``modules`` (name -> component instance) against ``world``: the references,
+    the same-tick order, the shapes, then the commands; each step only once the one before it held."""
+    at = doc.problem
+    shapes, dtypes = _world_ports(world)
+    sources, commands, problems = _references(world, modules, agent_spec, at)
+    if problems:  # shapes cannot be inferred through broken wiring
+        return None, problems
+    order, problems = _same_tick_order(modules, sources, at)
+    if problems:
+        return None, problems
+    dims, in_shapes, problems = _infer_shapes(modules, order, sources, shapes, dtypes, at)
+    problems += _module_checks(modules, order, sources, dims, at)
+    problems += _command_shapes(world, commands, shapes, at)
+    graph = Graph(order, sources, commands, shapes, dtypes, dims, in_shapes)
+    return (None if problems else graph), problems
+
+
+def _world_ports(world) -> tuple[dict, dict]:
+    """The shapes and dtypes of the world's outputs, keyed ``("world", port)``."""
+    wdims = world.dims({})
+    shapes = {("world", p): tuple(wdims[s] if isinstance(s, str) else s for s in spec.shape)
+              for p, spec in world.outputs.items()}
+    dtypes = {("world", p): spec.dtype for p, spec in world.outputs.items()}
+    return shapes, dtypes
+
+
+def _references(world, modules: dict, agent_spec, at) -> tuple[dict, dict, list[Problem]]:
+    """Every module input and world command resolved to its source port (or a problem)."""
+    problems: list[Problem] = []
+    mpath = MODULES_PATH
+
+    def check_ref(text, path) -> Ref | None:
         ref = parse_ref(text)
         if ref is None:
             problems.append(at(path, f"expected module.port, world.output or prev(module.port), got {text!r}"))
@@ -103,7 +126,7 @@ def build_graph(world, modules: dict, agent_spec, doc) -> tuple[Graph | None, li
                                    f"{suggest(port, mod.inputs)} (inputs: {', '.join(mod.inputs) or 'none'})",
                                    key=True))
                 continue
-            ref = check_ref(text, path, "input")
+            ref = check_ref(text, path)
             if ref is not None:
                 sources[name][port] = ref
         for port, spec in mod.inputs.items():
@@ -117,18 +140,18 @@ def build_graph(world, modules: dict, agent_spec, doc) -> tuple[Graph | None, li
             problems.append(at(path, f"{world.type_name} has no command '{cmd}'{suggest(cmd, world.inputs)}"
                                f" (commands: {', '.join(world.inputs) or 'none'})", key=True))
             continue
-        ref = check_ref(text, path, "command")
+        ref = check_ref(text, path)
         if ref is not None:
             commands[cmd] = ref
     for cmd, spec in world.inputs.items():
         if not spec.optional and cmd not in agent_spec.commands:
             problems.append(at(("agent", "commands"),
                                f"{world.type_name} needs command '{cmd}' but it is not connected"))
+    return sources, commands, problems
 
-    if problems:  # shapes cannot be inferred through broken wiring
-        return None, problems
 
-    # same-tick order (Kahn's algorithm, stable in declaration order)
+def _same_tick_order(modules: dict, sources: dict, at) -> tuple[list[str], list[Problem]]:
+    """Kahn's algorithm over the same-tick edges, stable in declaration order; a cycle is a problem."""
     deps = {n: {r.module for r in sources[n].values() if not r.delayed and r.module != "world"} for n in modules}
     order: list[str] = []
     done: set[str] = set()
@@ -136,13 +159,18 @@ def build_graph(world, modules: dict, agent_spec, doc) -> tuple[Graph | None, li
         ready = [n for n in modules if n not in done and deps[n] <= done]
         if not ready:
             cycle = _find_cycle({n: deps[n] - done for n in modules if n not in done})
-            problems.append(at(mpath + (cycle[0],), "same-tick cycle " + " -> ".join(cycle + [cycle[0]])
-                               + "; break it with prev(...)"))
-            return None, problems
+            return order, [at(MODULES_PATH + (cycle[0],), "same-tick cycle " + " -> ".join(cycle + [cycle[0]])
+                              + "; break it with prev(...)")]
         order.extend(ready)
         done.update(ready)
+    return order, []
 
-    # shapes: bind symbols from arriving inputs, iterating to a fixpoint so that prev() loops resolve
+
+def _infer_shapes(modules: dict, order: list[str], sources: dict, shapes: dict, dtypes: dict,
+                  at) -> tuple[dict, dict, list[Problem]]:
+    """Bind shape symbols from arriving inputs, iterating to a fixpoint so that prev() loops resolve;
+    fills ``shapes`` and ``dtypes`` with every module output. Returns (dims, in_shapes, problems)."""
+    problems: list[Problem] = []
     dims: dict[str, dict[str, int]] = {}
     in_shapes: dict[str, dict[str, tuple]] = {n: {} for n in modules}
     pending = list(order)
@@ -151,7 +179,7 @@ def build_graph(world, modules: dict, agent_spec, doc) -> tuple[Graph | None, li
         for name in list(pending):
             mod = modules[name]
             known = {p: shapes[(r.module, r.port)] for p, r in sources[name].items() if (r.module, r.port) in shapes}
-            binding, conflict = _bind(name, mod, known, sources[name], at, mpath)
+            binding, conflict = _bind(name, mod, known, sources[name], at, MODULES_PATH)
             problems.extend(conflict)
             if conflict:
                 pending.remove(name)
@@ -175,13 +203,26 @@ def build_graph(world, modules: dict, agent_spec, doc) -> tuple[Graph | None, li
                     dtypes[(name, port)] = mod.outputs[port].dtype
         if not progressed:
             for name in pending:
-                problems.append(at(mpath + (name,), f"cannot infer the shapes of {name}'s ports "
+                problems.append(at(MODULES_PATH + (name,), f"cannot infer the shapes of {name}'s ports "
                                    "(its inputs depend on its own outputs)"))
             break
+    return dims, in_shapes, problems
+
+
+def _module_checks(modules: dict, order: list[str], sources: dict, dims: dict, at) -> list[Problem]:
+    """Each module's own checks of its params against the shapes it met and the inputs connected."""
+    problems = []
     for name in order:
         if name in dims:
             for msg in modules[name].check(dims[name]) + modules[name].check_inputs(set(sources[name])):
-                problems.append(at(mpath + (name,), msg))
+                problems.append(at(MODULES_PATH + (name,), msg))
+    return problems
+
+
+def _command_shapes(world, commands: dict, shapes: dict, at) -> list[Problem]:
+    """Each world command against the shape of the port that drives it."""
+    wdims = world.dims({})
+    problems = []
     for cmd, ref in commands.items():
         src = shapes.get((ref.module, ref.port))
         want = world.inputs[cmd].shape
@@ -189,8 +230,7 @@ def build_graph(world, modules: dict, agent_spec, doc) -> tuple[Graph | None, li
         if src is not None and src != want:
             problems.append(at(("agent", "commands", cmd), f"shape mismatch: world command '{cmd}' expects "
                                f"{_fmt(want)} but {ref} gives {_fmt(src)}"))
-    graph = Graph(order, sources, commands, shapes, dtypes, dims, in_shapes)
-    return (None if problems else graph), problems
+    return problems
 
 
 def _bind(name, mod, known, sources, at, mpath):
