@@ -11,7 +11,7 @@ from pathlib import Path
 
 from .backends import Backend, Result, Task, make_backend
 from .backends.local import default_workers
-from .runs import Job
+from .rundir import Job
 from .signals import Interrupts
 
 __all__ = ["default_workers", "run_jobs"]
@@ -27,8 +27,11 @@ def run_jobs(scenario, jobs: list[Job], out: Path, workers: int | None = None, s
     tasks = [Task(scenario.doc, job, Path(out)) for job in jobs]
     with _Progress(show, _total_trials(scenario, jobs), scenario.name) as bar, Interrupts() as holder:
         results: list[Result] = backend.run(tasks, bar.advance, holder)
-    failed = {r.task.job.index: r.error for r in results if r.status == "failed"}
-    stopped = holder["interrupt"] or any(r.status == "interrupted" for r in results)
+        failed = {r.task.job.index: r.error for r in results if r.status == "failed"}
+        stopped = holder["interrupt"] or any(r.status == "interrupted" for r in results)
+        bar.stopped = stopped
+        if not stopped:
+            bar.complete()  # trials a stop criterion skipped count as run
     return ("interrupted" if stopped else "complete"), failed
 
 
@@ -44,6 +47,7 @@ class _Progress:
     def __init__(self, show: bool, total: int, name: str):
         self.show, self.total, self.name = show, total, name
         self.ticks = 0
+        self.stopped = False  # interrupted: the bar stays where it got to and says so
 
     def __enter__(self):
         if self.show:
@@ -68,8 +72,13 @@ class _Progress:
             self.ticks += ticks
             self.bar.update(self.task, advance=trials, steps=self.ticks)
 
-    def __exit__(self, *exc):
+    def complete(self) -> None:
         if self.show:
             self.bar.update(self.task, completed=self.total)
+
+    def __exit__(self, *exc):
+        if self.show:
+            if self.stopped:
+                self.bar.update(self.task, description=f"{self.name} (interrupted)")
             self.bar.__exit__(*exc)
         return False

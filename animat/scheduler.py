@@ -29,16 +29,24 @@ no validation and builds no dicts: ports are preallocated arrays wired at build.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from .dsl.schema import PhaseSpec
-from .graph import Ref
+from .graph import Ref, parse_ref
 from .metrics import Recorder
 from .module import BuildContext, StepContext
+from .preload import apply as apply_loaded
+from .preload import states
 from .rundir import Checkpoint
 from .seeds import RunStreams
+
+GUARD_EVERY = 64  # ticks between two looks for NaN/inf in the output ports
+
+
+class NonFiniteError(RuntimeError):
+    """A port became NaN or inf: the message names the module, port, run and tick."""
 
 
 @dataclass
@@ -50,6 +58,8 @@ class Phase:
     deterministic: bool
     world_params: object
     stops: list
+    frozen: frozenset = frozenset()  # modules that do not learn in this phase
+    commands: dict = field(default_factory=dict)  # world command -> Ref, this phase's own
 
 
 class Simulation:
@@ -65,19 +75,30 @@ class Simulation:
         self.world.setup(BuildContext(B, seed, self.runs, {}, self.world.dims({}),
                                       RunStreams(seed, self.runs, "world")))
         self.modules = {}
+        preload = states(scenario)
         # what sensors may see (docs/architecture.md, "The world contract")
         view = self.world.view() if "view" in self.world.capabilities else None
         for name in graph.order:
             mod = scenario.module_classes[name](name, scenario.module_params[name])
             mod.setup(BuildContext(B, seed, self.runs, graph.in_shapes[name], graph.dims[name],
                                    RunStreams(seed, self.runs, f"module:{name}"), view))
+            if name in preload:  # load: another run's learned state (animat/preload.py)
+                apply_loaded(mod, preload[name], self.runs)
             self.modules[name] = mod
         self._rngs = {"world": self.world.rng, **{n: m.rng for n, m in self.modules.items()}}
         # only modules that override a hook are called for it
         from .module import Module
 
         self._resets = [m.reset for m in self.modules.values() if type(m).reset is not Module.reset]
-        self._end_trial_hooks = [m.end_trial for m in self.modules.values()
+        self.ctx = StepContext(True, False, np.zeros(B, bool), np.zeros(B, np.int64), np.zeros(B, np.int64))
+        # a module frozen (always, or in some phase) has a context of its own: the same rows and counters,
+        # with its learn flag set at each phase start (_sync_contexts)
+        self._frozen = {n for n, m in spec.agent.modules.items() if m.frozen}
+        sometimes = self._frozen | {n for p in spec.schedule.phases for n in p.frozen}
+        self._own_ctx = {n: StepContext(False, False, self.ctx.active, self.ctx.t, self.ctx.trial)
+                         for n in self.modules if n in sometimes}
+        self._ctx_of = {n: self._own_ctx.get(n, self.ctx) for n in self.modules}
+        self._end_trial_hooks = [(m.end_trial, self._ctx_of[n]) for n, m in self.modules.items()
                                  if type(m).end_trial is not Module.end_trial]
 
         # wiring: every input is the producer's own output array, or a prev() buffer
@@ -86,18 +107,21 @@ class Simulation:
         self.plan = []
         for name in graph.order:
             x = {port: self.port_array(ref) for port, ref in graph.sources[name].items()}
-            self.plan.append((self.modules[name].step, x))
-        for cmd, ref in graph.commands.items():
-            self.world.cmd[cmd] = self.port_array(ref)
+            self.plan.append((self.modules[name].step, x, self._ctx_of[name]))
+        self._commands = dict(graph.commands)
+        self._bind_commands({})
 
         phases = spec.schedule.phases or [PhaseSpec(name="main", trials=spec.schedule.trials)]
         self.phases = [
             Phase(p.name, p.trials, p.max_steps or spec.schedule.max_steps, p.learn, p.deterministic,
                   (scenario.phase_world_params[i] if spec.schedule.phases else scenario.world_params),
-                  list(spec.schedule.stop) + list(p.stop))
+                  list(spec.schedule.stop) + list(p.stop), frozenset(p.frozen),
+                  {c: parse_ref(t) for c, t in p.commands.items()})
             for i, p in enumerate(phases)
         ]
-        self.ctx = StepContext(True, False, np.zeros(B, bool), np.zeros(B, np.int64), np.zeros(B, np.int64))
+        for ph in self.phases:  # a phase's prev() command gets its buffer now: the checkpoint layout is fixed
+            for ref in ph.commands.values():
+                self.port_array(ref)
         self.recorder = Recorder(scenario, self)
         self._stop_source = {c.name: c.source for c in scenario.metric_columns()}
         self.phase = 0
@@ -110,6 +134,10 @@ class Simulation:
         self.streaks = [z() for _ in range(max((len(p.stops) for p in self.phases), default=0))]
         self.interrupt = False
         self.progress = None  # callable(trials_done_delta, ticks_delta) or None
+        self.failure: str | None = None  # why the run stopped: a port became NaN or inf
+        self._guarded = [(cname, port, arr) for cname, comp in {"world": self.world, **self.modules}.items()
+                         for port, arr in comp.out.items()
+                         if arr.dtype.kind in "fc" and getattr(getattr(comp, "outputs", {}).get(port), "finite", True)]
 
     def port_array(self, ref: Ref) -> np.ndarray:
         src = self.world.out[ref.port] if ref.module == "world" else self.modules[ref.module].out[ref.port]
@@ -123,7 +151,10 @@ class Simulation:
     # ------------------------------------------------------------------ running
 
     def run(self) -> bool:
-        """Run (or continue) every phase; False when interrupted at a tick boundary."""
+        """Run (or continue) every phase; False when interrupted at a tick boundary, or stopped by
+        the NaN/inf guard (then ``failure`` says why)."""
+        if self.failure is not None:
+            return False
         while self.phase < len(self.phases):
             if not self.in_phase:
                 self._start_phase()
@@ -136,7 +167,7 @@ class Simulation:
     def _start_phase(self) -> None:
         ph = self.phases[self.phase]
         self.world.configure(ph.world_params)
-        self.ctx.learn, self.ctx.deterministic = ph.learn, ph.deterministic
+        self._sync_contexts(ph)
         everyone = np.ones(self.B, bool)
         self.ctx.active[:] = True
         self.trial_in_phase[:] = 0
@@ -144,6 +175,19 @@ class Simulation:
             s[:] = 0
         self._reset_rows(everyone)
         self.in_phase = True
+
+    def _bind_commands(self, own: dict) -> None:
+        """The world reads each command from agent.commands' port, or from the phase's own."""
+        for cmd, ref in {**self._commands, **own}.items():
+            self.world.cmd[cmd] = self.port_array(ref)
+
+    def _sync_contexts(self, ph: Phase) -> None:
+        """The phase's flags into the shared context and every frozen module's own, and its commands."""
+        self._bind_commands(ph.commands)
+        self.ctx.learn, self.ctx.deterministic = ph.learn, ph.deterministic
+        for name, c in self._own_ctx.items():
+            c.learn = ph.learn and name not in self._frozen and name not in ph.frozen
+            c.deterministic = ph.deterministic
 
     def _reset_rows(self, mask: np.ndarray) -> None:
         self.world.reset(mask)
@@ -169,9 +213,10 @@ class Simulation:
         progress, ticks0 = self.progress, self.ticks
         ended, advance = np.zeros(self.B, bool), np.zeros(self.B, bool)
         cut = world.out.get("truncated")  # a world's own time limit (Gymnasium's truncated)
+        check_at = self.ticks + GUARD_EVERY
         while active.any():
-            for step, x in plan:
-                step(x, ctx)
+            for step, x, c in plan:
+                step(x, c)
             for dst, src in prev_pairs:
                 np.copyto(dst, src)
             if tick_records:
@@ -194,6 +239,10 @@ class Simulation:
             for flag, count in events:
                 count += advance & flag
             self.ticks += 1
+            if self.ticks >= check_at:
+                check_at = self.ticks + GUARD_EVERY
+                if not self._finite():
+                    return False
             if self.interrupt:
                 return False
             if progress is not None and self.ticks - ticks0 >= 200:
@@ -201,14 +250,36 @@ class Simulation:
                 ticks0 = self.ticks
         if progress is not None:
             progress(0, self.ticks - ticks0)
+        return self._finite()
+
+    def _finite(self) -> bool:
+        """The NaN/inf guard: every float output port (but those declared ``finite=False``) holds
+        finite numbers; otherwise ``failure`` says which module, port, run and tick, and the run stops.
+        A sum is one pass in C; only a non-finite sum (or an overflow) looks at the elements."""
+        for cname, port, arr in self._guarded:
+            total = arr.sum()
+            if total - total == 0:  # finite (inf - inf and nan - nan are nan)
+                continue
+            bad = ~np.isfinite(arr.reshape(self.B, -1)).all(axis=1) if arr.ndim else None
+            if bad is None or not bad.any():
+                continue  # the sum overflowed; every value is finite
+            row = int(np.flatnonzero(bad)[0])
+            value = arr.reshape(self.B, -1)[row]
+            what = "NaN" if np.isnan(value).any() else "inf"
+            phase = self.phases[self.phase]
+            self.failure = (f"{what} in {cname}.{port} of run {int(self.runs[row])} at tick {self.ticks} (phase "
+                            f"{phase.name}, trial {int(self.ctx.trial[row]) + 1}); output ports are checked every "
+                            f"{GUARD_EVERY} ticks and at the end of each phase, so it appeared after tick "
+                            f"{max(self.ticks - GUARD_EVERY, 0)}")
+            return False
         return True
 
     def _end_trials(self, ended: np.ndarray, ph: Phase) -> None:
         ctx = self.ctx
         idx = np.flatnonzero(ended)
         self.truncated[idx] = ~self.world.out["done"][idx]
-        for end_trial in self._end_trial_hooks:
-            end_trial(ended, ctx)
+        for end_trial, hook_ctx in self._end_trial_hooks:
+            end_trial(ended, hook_ctx)
         values = self.recorder.on_trial_end(idx, self.phase)
         self.trial_in_phase[idx] += 1
         ctx.trial[idx] += 1
@@ -277,7 +348,7 @@ class Simulation:
         if in_phase:  # the phase's world params first, so that loaded state is not reset by them
             ph = self.phases[phase]
             self.world.configure(ph.world_params)
-            self.ctx.learn, self.ctx.deterministic = ph.learn, ph.deterministic
+            self._sync_contexts(ph)
         self.load_components(ck)
         for cname in ("world", *self.modules):
             self._rngs[cname].load_state_dict(ck.component(cname, "rng"))

@@ -17,6 +17,7 @@ from pydantic import BaseModel, ValidationError
 
 from ..registry import resolve
 from .errors import Problem, ScenarioError, dotted, suggest
+from .limits import cells_problem, nonfinite_params, nonfinite_values, size_problems
 from .loader import Document, apply_overrides, load_file, load_text
 from .schema import ScenarioSpec
 from .templates import expand_uses
@@ -39,6 +40,7 @@ class Scenario:
     graph: Graph
     cells: list[dict[str, Any]] = field(default_factory=list)  # sweep grid: path -> value
     figures: list = field(default_factory=list)  # validated figures (animat.figure.Figure), one per entry
+    preload: dict[str, dict] | None = None  # module -> loaded state, filled by animat/preload.py
 
     @property
     def name(self) -> str:
@@ -69,6 +71,10 @@ class Scenario:
         for name, spec in self.spec.agent.modules.items():
             data["agent"]["modules"][name] = {"type": spec.type, "inputs": dict(spec.inputs),
                                               **self.module_params[name].model_dump(mode="json")}
+            if spec.load is not None:
+                data["agent"]["modules"][name]["load"] = spec.load.model_dump(mode="json", exclude_none=True)
+            if spec.frozen:
+                data["agent"]["modules"][name]["frozen"] = True
         return data
 
 
@@ -119,11 +125,14 @@ def validate(doc: Document, axes: list[str] | None = None) -> Scenario:
     if not isinstance(doc.data, dict):
         raise ScenarioError([doc.problem((), "expected a mapping of scenario keys (name, world, agent, ...)")])
     doc = expand_uses(doc)  # use: templates become ordinary modules first (animat/dsl/templates.py)
+    problems += nonfinite_values(doc)
     try:
         spec = ScenarioSpec.model_validate(doc.data)
     except ValidationError as exc:
-        problems = pydantic_problems(exc, doc, (), ScenarioSpec)
-        raise ScenarioError(problems + _component_problems(doc)) from None
+        problems += pydantic_problems(exc, doc, (), ScenarioSpec)
+        raise ScenarioError(_said_once(problems + _component_problems(doc))) from None
+    if (too_many := cells_problem(spec, doc)) is not None:
+        problems.append(too_many)
 
     plugins = spec.plugins
     world_cls = world_params = None
@@ -161,7 +170,7 @@ def validate(doc: Document, axes: list[str] | None = None) -> Scenario:
         if params is not None:
             module_classes[name], module_params[name] = cls, params
     if problems:
-        raise ScenarioError(problems)
+        raise ScenarioError(_said_once(problems))
 
     from ..graph import build_graph  # here, not at import: graph imports the dsl's errors
 
@@ -175,13 +184,55 @@ def validate(doc: Document, axes: list[str] | None = None) -> Scenario:
         problems += _check_refs(spec, graph, world_cls, doc, axes)
         figures, fproblems = _check_figures(spec, graph, world_cls, doc, axes)
         problems += fproblems
+        problems += size_problems(spec, graph, doc)
+        problems += _frozen_problems(spec, doc)
+        problems += _phase_command_problems(spec, graph, world, doc)
     if problems:
-        raise ScenarioError(problems)
+        raise ScenarioError(_said_once(problems))
     scenario = Scenario(doc, spec, world_cls, world_params, phase_world_params, module_classes,
                         module_params, graph, figures=figures)
     if spec.sweep:
         scenario.cells = _cells(scenario, doc)
     return scenario
+
+
+def _frozen_problems(spec: ScenarioSpec, doc: Document) -> list[Problem]:
+    """A phase's ``frozen:`` must name modules of the agent."""
+    names = list(spec.agent.modules)
+    return [doc.problem(("schedule", "phases", i, "frozen", k), f"unknown module '{n}'{suggest(n, names)}")
+            for i, ph in enumerate(spec.schedule.phases) for k, n in enumerate(ph.frozen) if n not in names]
+
+
+def _phase_command_problems(spec: ScenarioSpec, graph: Graph, world, doc: Document) -> list[Problem]:
+    """A phase's ``commands:`` name world commands and ports of the right shape, as agent.commands do."""
+    from ..graph import parse_ref
+
+    problems = []
+    wdims = world.dims({})
+    for i, ph in enumerate(spec.schedule.phases):
+        for cmd, text in ph.commands.items():
+            path = ("schedule", "phases", i, "commands", cmd)
+            if cmd not in world.inputs:
+                problems.append(doc.problem(path, f"{world.type_name} has no command '{cmd}'"
+                                            f"{suggest(cmd, world.inputs)}", key=True))
+                continue
+            ref = parse_ref(text)
+            if ref is None or (ref.module, ref.port) not in graph.shapes:
+                names = [f"{m}.{p}" for m, p in graph.shapes]
+                problems.append(doc.problem(path, f"unknown port {text!r}{suggest(str(text), names)}"))
+                continue
+            want = tuple(wdims.get(s, s) if isinstance(s, str) else s for s in world.inputs[cmd].shape)
+            if graph.shapes[(ref.module, ref.port)] != want:
+                problems.append(doc.problem(path, f"shape mismatch: world command '{cmd}' expects {want} but "
+                                            f"{ref} gives {graph.shapes[(ref.module, ref.port)]}"))
+    return problems
+
+
+def _said_once(problems: list[Problem]) -> list[Problem]:
+    """A non-finite number another check also refused (``lam: .nan`` is above 1 too) is said once."""
+    marks = {(p.file, p.line, p.col) for p in problems if not p.message.startswith("expected a finite number")}
+    return [p for p in problems if not (p.message.startswith("expected a finite number")
+                                        and (p.file, p.line, p.col) in marks)]
 
 
 def _component_problems(doc: Document) -> list[Problem]:
@@ -213,7 +264,7 @@ def _params(cls, raw: dict, doc: Document, path: tuple, problems: list, only: se
     directory (the validation context ``{"base": dir}``), and problems inside such a file (a
     ScenarioError raised by its validator) are reported at that file's own lines."""
     try:
-        return cls.Params.model_validate(raw, context={"base": str(Path(doc.file).parent)})
+        params = cls.Params.model_validate(raw, context={"base": str(Path(doc.file).parent)})
     except ScenarioError as exc:
         problems.extend(exc.problems)
         return None
@@ -225,6 +276,13 @@ def _params(cls, raw: dict, doc: Document, path: tuple, problems: list, only: se
                      and p.path[len(prefix):].split(".")[0].split("[")[0] in only] or found
         problems.extend(found)
         return None
+    bad = nonfinite_params(params, doc, path)
+    if only is not None:
+        prefix = dotted(path) + "."
+        bad = [p for p in bad if p.path[len(prefix):].split(".")[0].split("[")[0] in only]
+    seen = {(p.file, p.line, p.col) for p in problems}
+    problems.extend(p for p in bad if (p.file, p.line, p.col) not in seen)  # .nan in the YAML: said once
+    return None if bad else params
 
 
 def _port_checker(graph: Graph, doc: Document, problems: list[Problem]):
@@ -388,10 +446,10 @@ def _cells(scenario: Scenario, doc: Document) -> list[dict[str, Any]]:
 def pydantic_problems(exc: ValidationError, doc: Document, prefix: tuple, model: type) -> list[Problem]:
     out = []
     for err in exc.errors(include_url=False):
-        loc = tuple(p for p in err["loc"] if not _is_tag(p))
+        loc = _data_loc(err["loc"], _at(doc.data, prefix))
         path = prefix + loc
         kind = err["type"]
-        if kind == "extra_forbidden":
+        if kind == "extra_forbidden" and loc:
             key = loc[-1]
             allowed = _fields_at(model, loc[:-1])
             hint = suggest(str(key), allowed) if allowed else ""
@@ -410,6 +468,33 @@ def pydantic_problems(exc: ValidationError, doc: Document, prefix: tuple, model:
                 msg += f" (got {given!r})"
             out.append(doc.problem(path, msg))
     return out
+
+
+def _data_loc(loc: tuple, data: Any) -> tuple:
+    """A pydantic error's location as a path into the data: its union and validator tags
+    (``function-after[...]``) dropped, but a key of the data kept even when it looks like one."""
+    out: list = []
+    node = data
+    for part in loc:
+        if isinstance(node, dict) and part in node:
+            node = node[part]
+        elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
+            node = node[part]
+        elif _is_tag(part):
+            continue
+        else:
+            node = None
+        out.append(part)
+    return tuple(out)
+
+
+def _at(data: Any, path: tuple) -> Any:
+    for part in path:
+        try:
+            data = data[part]
+        except (KeyError, IndexError, TypeError):
+            return None
+    return data
 
 
 def _is_tag(part: Any) -> bool:
