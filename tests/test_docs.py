@@ -84,14 +84,12 @@ def _literal_values(tp) -> list:
 
 
 def figure_kinds() -> list[str]:
-    """Every figure kind the schema accepts: the ``kind`` literals of the figure model(s)."""
-    field = schema.ScenarioSpec.model_fields["figures"]
-    kinds = []
-    for model in _models(field.annotation):
-        if "kind" in model.model_fields:
-            kinds += _literal_values(model.model_fields["kind"].annotation)
-    assert kinds, "no figure kinds found in ScenarioSpec.figures"
-    return list(dict.fromkeys(kinds))
+    """Every registered figure kind (one model per kind, animat/figure.py; entry points animat.figures)."""
+    from animat.registry import FIGURES
+
+    kinds = FIGURES.names()
+    assert kinds, "no figure kinds registered"
+    return kinds
 
 
 def test_every_figure_kind_is_in_the_figures_table_and_the_count_is_right():
