@@ -1,6 +1,6 @@
 """``landmark_frames``: way-finding by local allocentric frames (thesis chapter 8; Prescott & Mayhew 1993).
 
-The model (FACTS as cited in ``docs/wayfinding.md``): with landmarks A, B, C and a
+The model (docs/wayfinding.md and docs/literature.md, chapters 7 and 8): with landmarks A, B, C and a
 target T seen from one viewpoint in homogeneous egocentric coordinates
 X_i = (x_i, y_i, 1), the target's coordinates in the frame ABC are
 

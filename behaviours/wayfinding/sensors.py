@@ -4,7 +4,7 @@
   position in the robot's egocentric frame [ahead, left] (m). A landmark is seen
   when it is within ``range``, inside the field of view and not occluded: a ray
   from the robot's centre to it (``ArenaView.raycast``, the robot's own shape
-  skipped) reaches it before any obstacle or wall. Noise (ours, FACTS.md ch. 8
+  skipped) reaches it before any obstacle or wall. Noise (ours, docs/literature.md ch. 8
   leaves the noise model to us): distance d·(1 + σ_d·ε₁), bearing θ + σ_b·ε₂,
   ε ~ N(0, 1), and with probability ``misidentify`` the identity reported is
   another one, drawn uniformly from the rest. With ``report: kind`` it reports

@@ -4,7 +4,7 @@ Description
     The world of thesis chapter 6 and of Prescott & Mayhew, "Obstacle avoidance
     through reinforcement learning", NIPS 4:523–530 (1992): a simulated vehicle
     drives about a walled arena among static obstacles; it is punished when it
-    hits one. The geometry is ours (FACTS.md ch. 6 [ours]): the size, the
+    hits one. The geometry is ours (docs/literature.md ch. 6 [ours]): the size, the
     obstacles, the robot's size and speed are parameters of the scenario.
 
     Each batch row has its own ``pymunk.Space`` (no gravity), rebuilt afresh at
