@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Literal
 
 import numpy as np
+from pydantic import Field
 
+from ..figure import Figure, FigureContext
 from .curves import cell_label
 
 
@@ -40,3 +43,20 @@ def error_by_chain(scenario, merged: dict, f, path: Path) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+class ErrorByChain(Figure):
+    """A per-trial error metric's quartiles at each value of another per-trial metric (a chain length)."""
+
+    kind: Literal["error_by_chain"]
+    metric: str = Field(description="the per-trial error metric")
+    x: str = Field(description="the per-trial metric that groups the error (a chain length)")
+    log: bool = Field(False, description="a logarithmic y axis")
+
+    def check(self, ctx: FigureContext) -> None:
+        ctx.metric(self.metric, ("metric",))
+        ctx.metric(self.x, ("x",))  # its x is a per-trial metric, not a sweep axis
+
+    def draw(self, scenario, data, path: Path) -> None:
+        error_by_chain(scenario, data, self, path)
+

@@ -4,7 +4,6 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from animat.dsl.schema import FigureSpec
 from animat.plots import curves
 
 
@@ -23,7 +22,7 @@ def test_eleven_series_get_eleven_colours_and_the_scenarios_labels(monkeypatch):
               "metrics": {"rms": {"mean": lr + lam, "ci95": [lr + lam - 0.01, lr + lam + 0.01],
                                   "values": [lr + lam] * 3, "n": 3}}}
              for lam in lams for lr in (0.1, 0.2)]
-    f = FigureSpec(kind="sweep", metric="rms", x="c.lr", series="c.lam", xlabel="α (learning rate)",
+    f = curves.Sweep(kind="sweep", metric="rms", x="c.lr", series="c.lam", xlabel="α (learning rate)",
                    series_label="λ", ylabel="RMS error")
     figs = _capture(monkeypatch)
     curves.sweep_curve(SimpleNamespace(name="s"), {"cells": cells}, f, None)
@@ -41,7 +40,7 @@ def test_defaults_are_the_param_names(monkeypatch):
     cells = [{"params": {"c.lr": lr}, "metrics": {"rms": {"mean": lr, "ci95": [lr, lr], "values": [lr], "n": 1}}}
              for lr in (0.1, 0.2)]
     figs = _capture(monkeypatch)
-    curves.sweep_curve(SimpleNamespace(name="s"), {"cells": cells}, FigureSpec(kind="sweep", metric="rms", x="c.lr"),
+    curves.sweep_curve(SimpleNamespace(name="s"), {"cells": cells}, curves.Sweep(kind="sweep", metric="rms", x="c.lr"),
                        None)
     assert figs[0].axes[0].get_xlabel() == "lr" and figs[0].axes[0].get_ylabel() == "rms"
     assert curves.series_colours(3) == [matplotlib.colormaps["tab10"](i) for i in range(3)]
