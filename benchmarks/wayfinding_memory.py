@@ -17,7 +17,8 @@ import time
 import numpy as np
 
 from animat.checks import example_world, step_context
-from animat.module import MODULES, BuildContext, load_builtins
+from animat.module import BuildContext
+from animat.registry import MODULES
 from animat.seeds import RunStreams
 
 
@@ -68,7 +69,6 @@ def measure(landmarks: int, side: float, queries: int = 50) -> dict:
 
 
 def main(argv: list[str]) -> None:
-    load_builtins()
     cases = [(10, 10.0), (100, 32.0), (100, 64.0), (1000, 100.0)]
     print("| landmarks | arena (m) | β-units stored | capacity | located | query time (ms) |")
     print("| --- | --- | --- | --- | --- | --- |")

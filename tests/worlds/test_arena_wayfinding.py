@@ -88,3 +88,16 @@ def test_arena_params_that_cannot_work_are_validation_errors(tmp_path, world_yam
     code, out = _validate(tmp_path, world_yaml)
     assert code == 2, out
     assert message in out, out
+
+
+def test_a_phase_that_starts_the_robot_on_a_goal_sees_the_same_layout():
+    # seed 7, run 4 of ch8_landmark_frames: before goal places kept the robot's radius free, the phase on
+    # the goal drew other obstacles (the start rule rejected one), hence other landmarks
+    spec = {"type": "arena", "size": [20.0, 20.0], "robot": {"radius": 0.15},
+            "layout": {"random": {"count": 8, "size": [0.3, 0.8], "clearance": 0.5},
+                       "landmarks": {"count": 40, "clearance": 0.3, "spacing": 1.5}, "seed": 0, "per": "run"},
+            "goals": [{"at": [3.0, 3.0], "radius": 0.01, "ends": False}], "start": {"clearance": 0.1}}
+    tour = example_world(spec, np.array([4]), 7)
+    on_goal = example_world({**spec, "start": {"pose": [3.0, 3.0, 0.0], "clearance": 0.0}}, np.array([4]), 7)
+    assert [o.model_dump() for o in tour.layout(0, 0)] == [o.model_dump() for o in on_goal.layout(0, 0)]
+    assert np.array_equal(tour.view().landmarks, on_goal.view().landmarks)

@@ -78,8 +78,12 @@ def random_layout(p: ArenaParams, rng: np.random.Generator) -> list:
             y = float(rng.uniform(g, H - g)) if H > 2 * g else H / 2
             if any(math.hypot(x - a, y - b) < r + c + lay.clearance for a, b, c in placed):
                 continue
-            if any(math.hypot(x - g.at[0], y - g.at[1]) < r + lay.clearance + g.radius for g in p.goals):
-                continue  # a goal place stays free (arenas without goals draw exactly as before)
+            # a goal place stays free for the robot to stand on (arenas without goals draw exactly as
+            # before): at least as strict as the start rule below, so that a phase starting the robot on
+            # a goal's centre draws the layout of a phase that does not
+            if any(math.hypot(x - g.at[0], y - g.at[1]) < r + lay.clearance + max(g.radius, p.robot.radius)
+                   for g in p.goals):
+                continue
             if region is not None:
                 (x0, y0), (x1, y1) = region
                 dx, dy = max(x0 - x, 0.0, x - x1), max(y0 - y, 0.0, y - y1)

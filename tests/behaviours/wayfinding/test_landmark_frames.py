@@ -60,7 +60,12 @@ def test_beta_is_the_barycentric_coordinates_worked_by_hand():
     assert mine.sum() == 1  # four in view: one β-unit for T in the frame of the other three
     order = np.argsort(mod.lm_id[0][mod.unit_frame[0][mine][0]])  # A, B, C by identity
     assert mod.unit_beta[0][mine][0][order] == pytest.approx([0.5, 0.25, 0.25], abs=1e-12)
-    assert alive.sum() == 4  # every one of the four is a target in the frame of the other three
+    # A = 2T − ½B − ½C (‖β‖ 2.1) is stored too; B = 4T − 2A − C and C likewise (‖β‖ 4.6) are refused:
+    # they would amplify the frame's errors more than max_beta (3) times
+    assert sorted(mod.lm_id[0][mod.unit_target[0][alive]].tolist()) == [0, 3]
+    wide = frames(max_beta=5.0)
+    tick(wide, world, (7.0, -3.0, 2.1))
+    assert wide.unit_alive.sum() == 4  # every one of the four, in the frame of the other three
 
 
 def test_frame_shape_is_twice_the_area_over_the_longest_side_squared():
