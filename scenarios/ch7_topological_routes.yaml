@@ -56,3 +56,14 @@ metrics:
   - {name: recognised_fraction, port: topo.recognised, summary: mean, phase: query}
   - {name: places, port: topo.places, summary: last, phase: query}
   - {name: edges, port: topo.edges, summary: last, phase: query}
+expect:
+  # measured on seed 1993 (10 runs × 200 viewpoints): routes from 0.367 of the viewpoints (0.24–0.60 by
+  # run; 0.51 recognise a known place), 0.306 after 2 landmarks moved; distance noise changes nothing
+  # (the signature is the set of the nearest identities, in the sensor's nearest-first order).
+  - {metric: route_fraction, rule: "mean >= 0.3",
+     where: {agent.modules.eyes.noise_distance: 0.0, schedule.phases.2.world.layout.landmarks.moved: 0},
+     thesis: "route knowledge is cheap but covers only what was walked (thesis ch. 7); ours"}
+  - {metric: route_fraction, rule: "ratio < 1",
+     where: {agent.modules.eyes.noise_distance: 0.0, schedule.phases.2.world.layout.landmarks.moved: 2},
+     versus: {agent.modules.eyes.noise_distance: 0.0, schedule.phases.2.world.layout.landmarks.moved: 0},
+     thesis: "moving landmarks breaks places recognised by view"}

@@ -57,3 +57,10 @@ metrics:
   - {name: longest_chain, port: frames.chain, summary: max, phase: query}
   - {name: units, port: frames.units, summary: last, phase: query}
   - {name: landmark_units, port: frames.landmark_units, summary: last, phase: query}
+expect:
+  # measured on seed 1993 (10 runs × 200 viewpoints, located 0.86 under every rule): mean error 0.89 m
+  # (smallest β), 1.20 m (random), 0.82 m (weighted); smallest β − random: −0.31 m, 95 % interval
+  # [−0.44, −0.19], lower in 10 of 10 runs; weighted − smallest β: −0.07 m, [−0.14, −0.004], 8 of 10.
+  - {metric: location_error, rule: "ratio < 1", where: {agent.modules.frames.choose: smallest_beta},
+     versus: {agent.modules.frames.choose: random},
+     thesis: "the estimate with the smaller β-vector is the better one (Prescott & Mayhew 1993)"}

@@ -31,7 +31,8 @@ class LocationError(Module):
         "truth": In(("goals", 2), doc="every goal place in the robot's frame (world.goal_ego)"),
     }
     outputs: ClassVar = {
-        "error": Out((), doc="distance between the estimate and the goal's true position (m); NaN: not located"),
+        "error": Out((), doc="distance between the estimate and the goal's true position (m); NaN: not located",
+                     finite=False),
         "located": Out((), doc="1.0 where located, else 0.0 (a mean is the located fraction)"),
     }
     example: ClassVar = {"params": {}, "inputs": {"estimate": (2,), "located": (), "truth": (1, 2)}}
