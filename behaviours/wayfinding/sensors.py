@@ -59,7 +59,8 @@ class LandmarkSensorParams(Params):
 class LandmarkSensor(Module):
     """The landmarks in view: identity and egocentric position [d cos θ, d sin θ] with noise (module docstring).
 
-    Slots are filled nearest first; an empty slot has id −1, seen false and position 0."""
+    Slots are filled nearest first by the true distance (the order carries no noise: a model that reads
+    it learns which landmark is nearest exactly); an empty slot has id −1, seen false and position 0."""
 
     Params = LandmarkSensorParams
     outputs: ClassVar = {
