@@ -29,14 +29,16 @@ no validation and builds no dicts: ports are preallocated arrays wired at build.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from .dsl.schema import PhaseSpec
-from .graph import Ref
+from .graph import Ref, parse_ref
 from .metrics import Recorder
 from .module import BuildContext, StepContext
+from .preload import apply as apply_loaded
+from .preload import states
 from .rundir import Checkpoint
 from .seeds import RunStreams
 
@@ -56,6 +58,8 @@ class Phase:
     deterministic: bool
     world_params: object
     stops: list
+    frozen: frozenset = frozenset()  # modules that do not learn in this phase
+    commands: dict = field(default_factory=dict)  # world command -> Ref, this phase's own
 
 
 class Simulation:
@@ -71,19 +75,30 @@ class Simulation:
         self.world.setup(BuildContext(B, seed, self.runs, {}, self.world.dims({}),
                                       RunStreams(seed, self.runs, "world")))
         self.modules = {}
+        preload = states(scenario)
         # what sensors may see (docs/architecture.md, "The world contract")
         view = self.world.view() if "view" in self.world.capabilities else None
         for name in graph.order:
             mod = scenario.module_classes[name](name, scenario.module_params[name])
             mod.setup(BuildContext(B, seed, self.runs, graph.in_shapes[name], graph.dims[name],
                                    RunStreams(seed, self.runs, f"module:{name}"), view))
+            if name in preload:  # load: another run's learned state (animat/preload.py)
+                apply_loaded(mod, preload[name], self.runs)
             self.modules[name] = mod
         self._rngs = {"world": self.world.rng, **{n: m.rng for n, m in self.modules.items()}}
         # only modules that override a hook are called for it
         from .module import Module
 
         self._resets = [m.reset for m in self.modules.values() if type(m).reset is not Module.reset]
-        self._end_trial_hooks = [m.end_trial for m in self.modules.values()
+        self.ctx = StepContext(True, False, np.zeros(B, bool), np.zeros(B, np.int64), np.zeros(B, np.int64))
+        # a module frozen (always, or in some phase) has a context of its own: the same rows and counters,
+        # with its learn flag set at each phase start (_sync_contexts)
+        self._frozen = {n for n, m in spec.agent.modules.items() if m.frozen}
+        sometimes = self._frozen | {n for p in spec.schedule.phases for n in p.frozen}
+        self._own_ctx = {n: StepContext(False, False, self.ctx.active, self.ctx.t, self.ctx.trial)
+                         for n in self.modules if n in sometimes}
+        self._ctx_of = {n: self._own_ctx.get(n, self.ctx) for n in self.modules}
+        self._end_trial_hooks = [(m.end_trial, self._ctx_of[n]) for n, m in self.modules.items()
                                  if type(m).end_trial is not Module.end_trial]
 
         # wiring: every input is the producer's own output array, or a prev() buffer
@@ -92,18 +107,21 @@ class Simulation:
         self.plan = []
         for name in graph.order:
             x = {port: self.port_array(ref) for port, ref in graph.sources[name].items()}
-            self.plan.append((self.modules[name].step, x))
-        for cmd, ref in graph.commands.items():
-            self.world.cmd[cmd] = self.port_array(ref)
+            self.plan.append((self.modules[name].step, x, self._ctx_of[name]))
+        self._commands = dict(graph.commands)
+        self._bind_commands({})
 
         phases = spec.schedule.phases or [PhaseSpec(name="main", trials=spec.schedule.trials)]
         self.phases = [
             Phase(p.name, p.trials, p.max_steps or spec.schedule.max_steps, p.learn, p.deterministic,
                   (scenario.phase_world_params[i] if spec.schedule.phases else scenario.world_params),
-                  list(spec.schedule.stop) + list(p.stop))
+                  list(spec.schedule.stop) + list(p.stop), frozenset(p.frozen),
+                  {c: parse_ref(t) for c, t in p.commands.items()})
             for i, p in enumerate(phases)
         ]
-        self.ctx = StepContext(True, False, np.zeros(B, bool), np.zeros(B, np.int64), np.zeros(B, np.int64))
+        for ph in self.phases:  # a phase's prev() command gets its buffer now: the checkpoint layout is fixed
+            for ref in ph.commands.values():
+                self.port_array(ref)
         self.recorder = Recorder(scenario, self)
         self._stop_source = {c.name: c.source for c in scenario.metric_columns()}
         self.phase = 0
@@ -149,7 +167,7 @@ class Simulation:
     def _start_phase(self) -> None:
         ph = self.phases[self.phase]
         self.world.configure(ph.world_params)
-        self.ctx.learn, self.ctx.deterministic = ph.learn, ph.deterministic
+        self._sync_contexts(ph)
         everyone = np.ones(self.B, bool)
         self.ctx.active[:] = True
         self.trial_in_phase[:] = 0
@@ -157,6 +175,19 @@ class Simulation:
             s[:] = 0
         self._reset_rows(everyone)
         self.in_phase = True
+
+    def _bind_commands(self, own: dict) -> None:
+        """The world reads each command from agent.commands' port, or from the phase's own."""
+        for cmd, ref in {**self._commands, **own}.items():
+            self.world.cmd[cmd] = self.port_array(ref)
+
+    def _sync_contexts(self, ph: Phase) -> None:
+        """The phase's flags into the shared context and every frozen module's own, and its commands."""
+        self._bind_commands(ph.commands)
+        self.ctx.learn, self.ctx.deterministic = ph.learn, ph.deterministic
+        for name, c in self._own_ctx.items():
+            c.learn = ph.learn and name not in self._frozen and name not in ph.frozen
+            c.deterministic = ph.deterministic
 
     def _reset_rows(self, mask: np.ndarray) -> None:
         self.world.reset(mask)
@@ -184,8 +215,8 @@ class Simulation:
         cut = world.out.get("truncated")  # a world's own time limit (Gymnasium's truncated)
         check_at = self.ticks + GUARD_EVERY
         while active.any():
-            for step, x in plan:
-                step(x, ctx)
+            for step, x, c in plan:
+                step(x, c)
             for dst, src in prev_pairs:
                 np.copyto(dst, src)
             if tick_records:
@@ -247,8 +278,8 @@ class Simulation:
         ctx = self.ctx
         idx = np.flatnonzero(ended)
         self.truncated[idx] = ~self.world.out["done"][idx]
-        for end_trial in self._end_trial_hooks:
-            end_trial(ended, ctx)
+        for end_trial, hook_ctx in self._end_trial_hooks:
+            end_trial(ended, hook_ctx)
         values = self.recorder.on_trial_end(idx, self.phase)
         self.trial_in_phase[idx] += 1
         ctx.trial[idx] += 1
@@ -317,7 +348,7 @@ class Simulation:
         if in_phase:  # the phase's world params first, so that loaded state is not reset by them
             ph = self.phases[phase]
             self.world.configure(ph.world_params)
-            self.ctx.learn, self.ctx.deterministic = ph.learn, ph.deterministic
+            self._sync_contexts(ph)
         self.load_components(ck)
         for cname in ("world", *self.modules):
             self._rngs[cname].load_state_dict(ck.component(cname, "rng"))

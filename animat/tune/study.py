@@ -40,7 +40,7 @@ def open_study(plan: Plan, subject: Subject, storage: str):
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     warnings.filterwarnings("ignore", category=optuna.exceptions.ExperimentalWarning)
     spec = plan.spec
-    rdb = optuna.storages.RDBStorage(storage, engine_kwargs={"connect_args": {"timeout": 60}})
+    rdb = _storage(storage)
     try:  # a resumed study: seed the sampler past the settings already drawn, not the same ones again
         done = len(optuna.load_study(study_name=subject.name, storage=rdb).trials)
     except KeyError:
@@ -54,6 +54,22 @@ def open_study(plan: Plan, subject: Subject, storage: str):
               else optuna.pruners.NopPruner())
     return optuna.create_study(study_name=subject.name, storage=rdb, sampler=sampler, pruner=pruner,
                                direction=spec.objective.direction, load_if_exists=True)
+
+
+def _storage(url: str):
+    """Optuna's RDB storage; two processes creating one SQLite file at once may race on its tables,
+    so the loser tries again once they exist."""
+    import optuna
+    from sqlalchemy.exc import OperationalError
+
+    kwargs = {"connect_args": {"timeout": 60}} if url.startswith("sqlite") else {}
+    for attempt in range(5):
+        try:
+            return optuna.storages.RDBStorage(url, engine_kwargs=kwargs)
+        except OperationalError:
+            if attempt == 4:
+                raise
+            time.sleep(0.5 * (attempt + 1))
 
 
 def setting_dir(out: Path, setting: dict[str, Any]) -> Path:
@@ -96,8 +112,8 @@ def evaluate_setting(plan: Plan, subject: Subject, setting: dict[str, Any], out:
                      trial=None) -> Evaluation:
     """The objective of ``setting`` on the tuning seeds (``trial``: where to report and ask to prune)."""
     from animat.dsl.validate import validate
-    from animat.rundir import RunDir
-    from animat.runs import finish, plan_jobs, run_job
+    from animat.rundir import RunDir, plan_jobs
+    from animat.runs import finish, run_job
 
     spec = plan.spec
     doc = subject.document(setting, plan.tune_seed, spec.runs, spec.objective.where, bare=True)

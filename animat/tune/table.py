@@ -16,6 +16,7 @@ from animat.metrics import stats
 from animat.rundir import atomic_write
 
 from .confirm import Confirmation
+from .outputs import short
 from .space import at_edge
 from .study import counted
 from .subject import Plan, Subject
@@ -26,16 +27,12 @@ class Row:
     variant: str
     settings: int
     pruned: int
-    seconds: float
+    seconds: float  # every evaluation's wall time, an interrupted one's part included
     setting: dict[str, Any]
     edges: list[str]
     tuned: float
     confirmed: dict
     paired: dict | None  # stats of (this − first) run by run; None for the first variant
-
-
-def short(path: str) -> str:
-    return path.split(".")[-1]
 
 
 def setting_text(setting: dict[str, Any], edges: list[str]) -> str:
@@ -56,7 +53,7 @@ def make_rows(plan: Plan, subjects: list[Subject], studies: list, confirmations:
         edges = [p for p, v in c.setting.items() if at_edge(s.space[p], v)]
         paired = None if c is confirmations[0] else stats(np.asarray(c.values) - np.asarray(first))
         rows.append(Row(s.name, len(trials), sum(t.state == TrialState.PRUNED for t in trials),
-                        sum(float(t.user_attrs.get("seconds", 0.0)) for t in trials),
+                        sum(float(t.user_attrs.get("seconds", 0.0)) for t in study.get_trials(deepcopy=False)),
                         c.setting, edges, c.tuned, c.stats, paired))
     return rows
 

@@ -210,20 +210,13 @@ def test_an_interrupted_tune_resumes_and_finishes_the_same_setting(tmp_path):
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "animat.cli.main", "tune", str(path), "--out", str(out), "-q"]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    run_dir = None
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline:
-        dirs = list((out / "walk").glob("*/study.db")) if (out / "walk").exists() else []
-        if dirs:
-            run_dir = dirs[0].parent
-            try:
-                trials = _study_trials(run_dir, "walk")
-            except Exception:  # the study is being created
-                trials = []
-            if len(trials) >= 2 and trials[1].state.name == "RUNNING":
-                time.sleep(0.5)
-                break
+    deadline = time.monotonic() + 300
+    found = []
+    while time.monotonic() < deadline and not found:  # the first setting is told (trials.csv written) ...
+        found = [p.parent for p in out.glob("walk/*/trials.csv") if len(p.read_text().splitlines()) == 2]
         time.sleep(0.1)
+    (run_dir,) = found
+    time.sleep(1.5)  # ... and the second is running (it takes seconds)
     proc.send_signal(signal.SIGINT)
     stdout, stderr = proc.communicate(timeout=120)
     assert proc.returncode == 130, stderr
@@ -255,3 +248,13 @@ def test_join_evaluates_settings_of_the_same_study(tmp_path):
     assert joined.status == "complete" and joined.rows == []
     states = [t.state.name for t in _study_trials(outcome.path, "walk")]
     assert states == ["COMPLETE"] * 4
+
+
+def test_the_chapter_4_tuning_file_is_valid_with_one_space_for_three_variants():
+    path = Path(__file__).resolve().parents[2] / "scenarios" / "tune" / "ch4_x_task.yaml"
+    plan, subjects = load_plan(str(path), path.read_text(), [], [])
+    assert [s.name for s in subjects] == ["ch4-x-task", "ch4-x-task-variance-only", "ch4-x-task-priors"]
+    assert [s.skipped for s in subjects] == [["agent.modules.code.lr_scale"]] * 2 + [[]]
+    assert (plan.tune_seed, plan.confirm_seed, plan.confirm_runs, plan.spec.runs) == (1994, 1993, 10, 4)
+    assert subjects[0].narrowing(plan.spec.objective.where) == ["sweep.agent.modules.code.units=[8]"]
+    assert subjects[2].narrowing(plan.spec.objective.where) == []  # units: 8 is its fixed value
