@@ -225,6 +225,7 @@ def _verdicts(summary: dict) -> str:
         axes += [*e.get("where", {}), *([e["along"]] if e.get("along") else [])]
     short = _labels(list(dict.fromkeys(axes)))
     passed = sum(1 for e in expect if e.get("pass"))
+    judged = summary.get("status") != "interrupted"
     head = ("<tr><th>metric</th><th>rule</th><th>where / along</th><th>thesis</th>"
             "<th>observed</th><th>verdict</th></tr>")
     rows = []
@@ -233,12 +234,16 @@ def _verdicts(summary: dict) -> str:
         if e.get("along"):
             sel.append(f"along {short.get(e['along'], e['along'])}")
         ok = bool(e.get("pass"))
+        verdict = (f"<td class={'pass' if ok else 'fail'}>{'pass' if ok else 'FAIL'}</td>" if judged
+                   else "<td class=interrupted>not judged</td>")
         rows.append(f"<tr><td>{esc(e.get('metric', ''))}</td><td><code>{esc(e.get('rule', ''))}"
                     f"</code></td><td>{esc(', '.join(sel)) or '—'}</td>"
                     f"<td class=thesis>{esc(e.get('thesis', ''))}</td>"
                     f"<td>{_observed(e, short)}</td>"
-                    f"<td class={'pass' if ok else 'fail'}>{'pass' if ok else 'FAIL'}</td></tr>")
-    tally = f"<p>Claims that hold: {passed} of {len(expect)}.</p>"
+                    f"{verdict}</tr>")
+    tally = (f"<p>Claims that hold: {passed} of {len(expect)}.</p>" if judged else
+             '<p class="interrupted">The run was interrupted: the observed values are partial and no claim '
+             "is judged; resume it to judge them.</p>")
     return f"{tally}<table>{head}{''.join(rows)}</table>"
 
 

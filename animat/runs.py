@@ -214,6 +214,9 @@ def finish(scenario: Scenario, jobs: list[Job], out: Path, status: str, figures:
     if failures and status == "complete":
         status = "failed"
     summary = summarise(scenario, merged, status)
+    if status == "interrupted":  # partial numbers judge no claim: each verdict keeps its observed value
+        for verdict in [*summary["expect"], *(v for c in summary["cells"] for v in c["expect"])]:
+            verdict["pass"] = None
     _record_failures(summary, jobs, failures, cell_done)
     summary["elapsed_s"] = round(elapsed, 3)
     atomic_write(rd.summary_json, json.dumps(_clean(summary), indent=2))  # before any figure

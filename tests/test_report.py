@@ -95,6 +95,7 @@ def test_report_escapes_and_marks_interruption(tmp_path: Path) -> None:
     assert "<script>" not in html and "&lt;script&gt;alert(1)&lt;/script&gt;" in html
     assert "<h1>x&lt;b&gt;</h1>" in html
     assert "a &amp; &lt;i&gt;b&lt;/i&gt;" in html
-    assert "<td class=pass>pass</td>" in html
+    assert "<td class=interrupted>not judged</td>" in html and "<td class=pass>" not in html
+    assert "no claim is judged" in html
     assert "animat run --resume" in html
     assert "No figures" in html

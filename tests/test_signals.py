@@ -138,7 +138,7 @@ def test_sigkill_of_the_parent_leaves_no_worker_and_resumes_from_the_last_checkp
     assert checkpoints
     pids = tmp_path / "pids"
     pids.mkdir()
-    killed = animat(resume_args(run_dir, 2), alarm=f"SIGKILL:300:{pids}")
+    killed = animat(resume_args(run_dir, 2), alarm=f"SIGKILL:300:{pids}:2")  # once both workers run a job
     assert killed.returncode == -signal.SIGKILL
     workers = [int(p.read_text()) for p in pids.glob("*.pid")]
     assert len(workers) == 2  # both pool workers built a job before the parent died
@@ -181,7 +181,7 @@ def test_an_interrupted_sweep_with_cells_not_started_is_summarised(tmp_path):
     assert outcome.exit_code == 130
     argmin = next(e for e in outcome.summary["expect"] if e["rule"] == "argmin in (0, 1)")
     assert argmin["x"] == [0.0, 1.0] and np.isnan(argmin["curve"][1])  # λ = 1 has no number yet: a gap
-    assert argmin["pass"] is False
+    assert argmin["pass"] is None  # partial numbers judge no claim
     assert [c["status"] for c in outcome.summary["cells"]] == ["interrupted"] * 4
     assert json.loads((out / "summary.json").read_text())["status"] == "interrupted"
 

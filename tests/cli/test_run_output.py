@@ -75,6 +75,8 @@ def test_ctrl_c_says_interrupted_first_judges_nothing_and_exits_promptly(tmp_pat
     (run_dir,) = out.glob("*/*")
     assert lines[-1] == f"resume with  animat run --resume {run_dir}"
     assert not (run_dir / "figures").exists()  # figures wait for the resumed, complete run
+    summary = json.loads((run_dir / "summary.json").read_text())
+    assert summary["expect"] and all(v["pass"] is None for v in summary["expect"])  # nor does summary.json judge
     assert waited < 5.0  # was ~6.7 s while the figures of a partial run were drawn
 
 

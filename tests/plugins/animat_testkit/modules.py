@@ -19,7 +19,7 @@ from pydantic import Field
 
 from animat.module import In, Module, Out, Params
 
-ALARM = "ANIMAT_TESTKIT_ALARM"  # "<signal name>:<n-th step of this process>[:<folder for pid files>]"
+ALARM = "ANIMAT_TESTKIT_ALARM"  # "<signal>:<n-th step of this process>[:<folder for pid files>[:<pids to wait for>]]"
 
 
 class PassParams(Params):
@@ -39,11 +39,14 @@ class Pass(Module):
         self.steps = 0
         alarm = os.environ.get(ALARM, "")
         self.alarm = None
+        self.wait_for = None  # (folder, n): fire only once n processes have written their pid there
         if alarm:
-            name, at, *folder = alarm.split(":")
+            name, at, *rest = alarm.split(":")
             self.alarm = (getattr(signal, name), int(at))
-            if folder:
-                Path(folder[0], f"{os.getpid()}.pid").write_text(str(os.getpid()))
+            if rest:
+                Path(rest[0], f"{os.getpid()}.pid").write_text(str(os.getpid()))
+                if len(rest) > 1:
+                    self.wait_for = (Path(rest[0]), int(rest[1]))
 
     def step(self, x, ctx):
         self.steps += 1
@@ -52,7 +55,8 @@ class Pass(Module):
             raise ZeroDivisionError(f"{self.name} fails at step {self.steps} on purpose")
         if self.steps == 5 and (self.params.die_always or (self.params.die_once and _first(self.params.die_once))):
             os._exit(7)
-        if self.alarm and _ALARM_STEPS[0] == self.alarm[1]:
+        if self.alarm and _ALARM_STEPS[0] >= self.alarm[1] and not _FIRED[0] and self._ready():
+            _FIRED[0] = True
             # in a pool worker the signal goes to the parent (as `kill` would), else to this process
             target = os.getppid() if multiprocessing.parent_process() is not None else os.getpid()
             os.kill(target, self.alarm[0])
@@ -60,7 +64,16 @@ class Pass(Module):
         return self.out
 
 
+    def _ready(self) -> bool:
+        """Every process the alarm waits for has built its job (a slow second worker on a loaded machine)."""
+        if self.wait_for is None:
+            return True
+        folder, n = self.wait_for
+        return len(list(folder.glob("*.pid"))) >= n
+
+
 _ALARM_STEPS = [0]  # steps of every Pass in this process (an alarm counts across jobs)
+_FIRED = [False]  # an alarm fires once per process
 
 
 def _first(marker: str) -> bool:
