@@ -216,26 +216,29 @@ def test_an_interrupted_tune_resumes_and_finishes_the_same_setting(tmp_path):
         found = [p.parent for p in out.glob("walk/*/trials.csv") if len(p.read_text().splitlines()) == 2]
         time.sleep(0.1)
     (run_dir,) = found
-    time.sleep(1.5)  # ... and the second is running (it takes seconds)
+    time.sleep(0.3)  # ... and the second is running (it takes seconds; on a fast machine it may be the third)
     proc.send_signal(signal.SIGINT)
     stdout, stderr = proc.communicate(timeout=120)
     assert proc.returncode == 130, stderr
     assert f"animat tune --resume {run_dir}" in stdout
     trials = _study_trials(run_dir, "walk")
-    assert [t.state.name for t in trials] == ["COMPLETE", "FAIL", "WAITING"]
+    states = [t.state.name for t in trials]
+    k = states.index("FAIL")  # the setting the Ctrl-C stopped
+    assert k >= 1 and states == ["COMPLETE"] * k + ["FAIL", "WAITING"], states
     assert not (run_dir / "best.yaml").exists()
 
     r = subprocess.run([sys.executable, "-m", "animat.cli.main", "tune", "--resume", str(run_dir), "-q"],
                        capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     trials = _study_trials(run_dir, "walk")
-    assert [t.state.name for t in trials] == ["COMPLETE", "FAIL", "COMPLETE", "COMPLETE"]
-    assert trials[2].user_attrs["resumes"] == 1 and trials[2].params == trials[1].params
+    assert [t.state.name for t in trials] == ["COMPLETE"] * k + ["FAIL"] + ["COMPLETE"] * (3 - k)
+    resumed = trials[k + 1]
+    assert resumed.user_attrs["resumes"] == 1 and resumed.params == trials[k].params
     assert len(trials_csv(run_dir / "trials.csv")) == 4 and (run_dir / "best.yaml").exists()
     # the resumed setting's number is the one an uninterrupted evaluation of its params gives
     plan, subjects = load_plan(str(path), path.read_text(), [], [])
-    fresh = evaluate_setting(plan, subjects[0], trials[2].params, tmp_path / "fresh", {"interrupt": False, "sim": None})
-    assert fresh.value == trials[2].value
+    fresh = evaluate_setting(plan, subjects[0], resumed.params, tmp_path / "fresh", {"interrupt": False, "sim": None})
+    assert fresh.value == resumed.value
 
 
 @pytest.mark.skipif(os.name != "posix", reason="signals")
