@@ -16,11 +16,12 @@ $(STAMP): pyproject.toml
 demo: $(STAMP)
 	$(BIN)/animat reproduce --chapter 2
 
+# two pytest workers, a test file each (pytest-xdist): about 7 minutes on two cores, 14 serially
 test: $(STAMP)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n 2 --dist loadfile
 
 test-all: $(STAMP)
-	$(BIN)/python -m pytest -q -m ''
+	$(BIN)/python -m pytest -q -n 2 --dist loadfile -m ''
 
 reproduce: $(STAMP)
 	$(BIN)/animat reproduce
