@@ -44,6 +44,7 @@ from __future__ import annotations
 import copy
 import importlib.util
 import math
+from abc import ABC, abstractmethod
 from typing import Any, ClassVar
 
 import numpy as np
@@ -69,7 +70,7 @@ def _merge(base: dict, over: dict) -> dict:
     return out
 
 
-class WorldEnv(gymnasium.Env):
+class WorldEnv(gymnasium.Env, ABC):
     """One run (batch row) of an animat world, with optional sensor modules, as a Gymnasium env.
 
     A subclass names the world (``world_type``: a class), its default params (``defaults``), the
@@ -156,8 +157,9 @@ class WorldEnv(gymnasium.Env):
             self._show()
         return self._obs(), float(out["reward"][0]), self._terminated, truncated, {}
 
+    @abstractmethod
     def _obs(self):
-        raise NotImplementedError
+        """The observation of row 0 in this environment's observation space."""
 
     def _command(self, action) -> None:
         self.world.cmd["action"][0] = int(action)
@@ -186,8 +188,9 @@ class WorldEnv(gymnasium.Env):
         fig.canvas.draw()
         return np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()
 
+    @abstractmethod
     def _draw(self, ax) -> None:
-        raise NotImplementedError
+        """Draw the current state on the matplotlib axes ``ax``."""
 
     def _show(self) -> None:
         import pygame

@@ -17,6 +17,7 @@ A new kind is one file in ``animat/plots/`` (a subclass of :class:`Figure`) and 
 
 from __future__ import annotations
 
+from abc import abstractmethod
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -83,9 +84,9 @@ class Figure(BaseModel):
     def check(self, ctx: FigureContext) -> None:
         """Report what this figure asks for that the scenario does not have (``ctx.problem``)."""
 
+    @abstractmethod
     def draw(self, scenario, data, path: Path) -> None:
         """Draw the figure from its ``source`` data into the PNG file ``path``."""
-        raise NotImplementedError(f"figure kind '{self.kind}' has no draw()")
 
     def default_file(self, index: int) -> str:
         return f"{index:02d}-{self.kind}-{getattr(self, 'metric', None) or 'probes'}.png"
