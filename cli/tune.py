@@ -21,12 +21,19 @@ def tune(
                                      "beside it (another process on the same study.db); no confirmation."),
     storage: str | None = typer.Option(None, "--storage", help="An Optuna storage URL to share (default: "
                                        "sqlite:///<run dir>/study.db)."),
-    workers: int = typer.Option(1, "--workers", min=1, help="Confirm this many variants at once (processes); "
-                                "to evaluate settings in parallel, start animat tune --join DIR beside it."),
+    workers: int | None = typer.Option(None, "--workers", min=1, help="Settings evaluated at once (and variants "
+                                       "confirmed at once); default 1 with --backend local, the Ray cluster's CPUs "
+                                       "with --backend ray."),
+    backend: str = typer.Option("local", "--backend", help="Where settings' jobs run: local (this process, or "
+                                "--workers processes) or ray (docs/scaling.md)."),
+    address: str | None = typer.Option(None, "--address", help="With --backend ray: the cluster to join "
+                                       "(HOST:PORT from `ray start --head`); default: a local Ray."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No line per setting, no progress bars."),
 ) -> None:
     """Tune a scenario's params (or compare variants with equal budgets); confirm on fresh seeds."""
+    from animat.backends import BackendError, make_backend
     from animat.cli.common import fail as _fail
+    from animat.cli.common import stop
     from animat.dsl import ScenarioError
     from animat.tune import TuneMissing, load_plan, load_source, new_tune_dir, require_optuna
     from animat.tune import tune as run_tune
@@ -78,8 +85,20 @@ def tune(
         typer.echo(f"tuning {', '.join(s.name for s in subjects)}: {spec.settings} settings × {spec.runs} seeds "
                    f"(seed {plan.tune_seed}), confirmed on {plan.confirm_runs} runs of seed {plan.confirm_seed}")
         typer.echo(f"tuning run directory: {path}")
-    outcome = run_tune(plan, subjects, source, path, storage=storage, progress=not quiet, echo=typer.echo,
-                       join=join is not None, workers=workers)
+    try:
+        engine = make_backend(backend, address, (workers or 1) if backend == "local" else workers)
+    except BackendError as exc:
+        stop(str(exc))
+    try:
+        slots = workers or (engine.cpus() if engine.name == "ray" else 1)
+        if not quiet and slots > 1:
+            typer.echo(f"{slots} settings at once on {engine.name}")
+        outcome = run_tune(plan, subjects, source, path, storage=storage, progress=not quiet, echo=typer.echo,
+                           join=join is not None, workers=slots, backend=engine)
+    except BackendError as exc:
+        stop(str(exc))
+    finally:
+        engine.close()
     if outcome.status == "interrupted":
         typer.echo(f"interrupted: resume with  animat tune --resume {path}")
     elif join is not None:

@@ -5,9 +5,12 @@ every :class:`Task` (a job of a scenario and the run directory it belongs to), c
 ``progress(trials, ticks)`` as they advance, stops at the end of a tick once
 ``holder["interrupt"]`` is set (see :mod:`animat.signals`), and returns one
 :class:`Result` per task. A job that raises is a ``failed`` result with its traceback;
-the other jobs go on. Every backend leaves the same files in the run directory
-(a checkpoint per job, a part per finished job), so ``report``, ``compare`` and
-``--resume`` never ask which one ran.
+the other jobs go on. ``then`` (optional) is called in this process with each result
+as it comes back and returns more tasks to run on the same workers (none once an
+interrupt is asked): ``animat tune`` feeds a setting's next pack, or the next setting,
+that way, keeping every worker busy without waiting for the slowest task. Every
+backend leaves the same files in the run directory (a checkpoint per job, a part per
+finished job), so ``report``, ``compare`` and ``--resume`` never ask which one ran.
 
 :func:`make_backend` builds one from the command line's ``--backend``, ``--address``
 and ``--workers`` (call its ``close()`` when done: a Ray it started stops);
@@ -50,12 +53,16 @@ class Result:
     error: dict[str, Any] | None = field(default=None)
 
 
+Then = Callable[[Result], list[Task]]
+
+
 class Backend(Protocol):
     """Runs tasks, reports progress, honours an interrupt (see the module docstring)."""
 
     name: str
 
-    def run(self, tasks: list[Task], progress: Progress, holder: dict[str, Any]) -> list[Result]: ...
+    def run(self, tasks: list[Task], progress: Progress, holder: dict[str, Any],
+            then: Then | None = None) -> list[Result]: ...
 
     def close(self) -> None: ...
 
@@ -80,18 +87,21 @@ def make_backend(name: str = "local", address: str | None = None, workers: int |
     raise BackendError(f"unknown backend '{name}' (expected one of: {', '.join(BACKENDS)})")
 
 
-def evaluate(tasks: list[Task], backend: Backend | None = None, progress: Progress | None = None) -> list[Result]:
+def evaluate(tasks: list[Task], backend: Backend | None = None, progress: Progress | None = None,
+             then: Then | None = None) -> list[Result]:
     """Run ``tasks`` (of one scenario or many) on ``backend`` (default: the local pool), with
-    SIGINT/SIGTERM stopping them at the end of a tick; one :class:`Result` per task, in order.
+    SIGINT/SIGTERM stopping them at the end of a tick; one :class:`Result` per task, in order
+    (the tasks ``then`` added after the given ones, in the order they were added).
 
-    This is the call for anything that runs many scenarios at once (``animat tune``): each task
-    names its own document and run directory; pass the results' run directories to
-    :func:`animat.runs.finish` (or read their parts) to score them."""
+    This is the call for anything that runs many scenarios at once: each task names its own
+    document and run directory; pass the results' run directories to :func:`animat.runs.finish`
+    (or read their parts) to score them. ``animat tune`` (:mod:`animat.tune.parallel`) calls
+    ``backend.run`` with its own interrupt holder in the same way."""
     from ..signals import Interrupts
 
     backend = backend or make_backend()
     with Interrupts() as holder:
-        return backend.run(tasks, progress or (lambda trials, ticks: None), holder)
+        return backend.run(tasks, progress or (lambda trials, ticks: None), holder, then)
 
 
 def run_task(task: Task, progress: Progress | None, holder: dict[str, Any]) -> Result:

@@ -1,7 +1,8 @@
 """The local backend: jobs in this process (one worker), else in a pool of spawned processes.
 
 The pool hands out one task at a time to whichever worker asks for one, so that it
-always knows which job each worker holds: a worker that dies in the middle of a job
+always knows which job each worker holds (and tasks that ``then`` adds go to the next
+free worker): a worker that dies in the middle of a job
 (killed, out of memory, a crash in native code) has that job run again once by a fresh
 worker; a second loss makes it a ``failed`` job. Workers write their checkpoints and
 parts straight into the run directory (they share this machine's disk), die with the
@@ -18,7 +19,7 @@ import time
 from collections import deque
 from typing import Any
 
-from . import Progress, Result, Task, run_task
+from . import Progress, Result, Task, Then, run_task
 
 RETRIES = 1  # a lost worker's job is run once more
 
@@ -38,26 +39,36 @@ class LocalBackend:
     def close(self) -> None:
         """Nothing outlives a run: the pool's processes end with it."""
 
-    def run(self, tasks: list[Task], progress: Progress, holder: dict[str, Any]) -> list[Result]:
-        workers = min(self.workers or default_workers(), len(tasks))
-        if workers <= 1:
-            return _sequential(tasks, progress, holder)
-        return _Pool(tasks, workers, progress, holder).run()
+    def run(self, tasks: list[Task], progress: Progress, holder: dict[str, Any],
+            then: Then | None = None) -> list[Result]:
+        workers = self.workers or default_workers()
+        if then is None:  # no task can be added: no more workers than tasks
+            workers = min(workers, len(tasks))
+        if workers <= 1 or not tasks:
+            return _sequential(tasks, progress, holder, then)
+        return _Pool(tasks, workers, progress, holder, then).run()
 
 
-def _sequential(tasks: list[Task], progress: Progress, holder: dict[str, Any]) -> list[Result]:
-    results = []
-    for task in tasks:
+def _sequential(tasks: list[Task], progress: Progress, holder: dict[str, Any], then: Then | None) -> list[Result]:
+    todo, results = deque(tasks), []
+    while todo:
+        task = todo.popleft()
         if holder["interrupt"]:
             results.append(Result(task, "interrupted"))  # not started: --resume runs it
             continue
-        results.append(run_task(task, progress, holder))
+        result = run_task(task, progress, holder)
+        results.append(result)
+        if then is not None:
+            more = then(result)
+            if more and not holder["interrupt"]:
+                todo.extend(more)
     return results
 
 
 class _Pool:
-    def __init__(self, tasks: list[Task], workers: int, progress: Progress, holder: dict[str, Any]):
-        self.tasks, self.progress, self.holder = tasks, progress, holder
+    def __init__(self, tasks: list[Task], workers: int, progress: Progress, holder: dict[str, Any],
+                 then: Then | None):
+        self.tasks, self.progress, self.holder, self.then = list(tasks), progress, holder, then
         self.ctx = mp.get_context("spawn")
         self.results_q = self.ctx.Queue()
         self.pending = deque(range(len(tasks)))
@@ -65,6 +76,7 @@ class _Pool:
         self.procs: dict[int, Any] = {}
         self.inboxes: dict[int, Any] = {}
         self.holding: dict[int, int] = {}  # worker → the task it runs
+        self.idle: deque[int] = deque()  # workers waiting for a task
         self.losses: dict[int, int] = {}
         self.next_id = 0
         for _ in range(workers):
@@ -85,6 +97,7 @@ class _Pool:
                     self._handle(self.results_q.get(timeout=0.2))
                 except queue.Empty:
                     self._reap()
+                    self._dispatch()  # an interrupt releases the idle workers
         finally:
             for p in self.procs.values():
                 p.terminate()
@@ -97,18 +110,15 @@ class _Pool:
         if kind == "progress":
             self.progress(*rest)
         elif kind == "ready":
-            if wid not in self.procs:
-                return
-            if self.pending and not self.holder["interrupt"]:
-                i = self.pending.popleft()
-                self.holding[wid] = i
-                self.inboxes[wid].put((i, self.tasks[i]))
-            else:
-                self.inboxes[wid].put(None)
+            if wid in self.procs:
+                self.idle.append(wid)
+                self._dispatch()
         elif kind == "done":
             i, status, error = rest
             self.results[i] = Result(self.tasks[i], status, error)
             self.holding.pop(wid, None)
+            if self.then is not None:
+                self._add(self.then(self.results[i]))
         elif kind == "exit":
             p = self.procs.pop(wid, None)
             if p is not None:
@@ -116,6 +126,28 @@ class _Pool:
             self.holder["pids"] = [q.pid for q in self.procs.values()]
         elif kind == "error":  # the worker itself broke (not a job): a bug
             raise RuntimeError(f"a worker failed:\n{rest[0]}")
+
+    def _add(self, tasks: list[Task]) -> None:
+        if self.holder["interrupt"]:
+            return
+        for task in tasks:
+            self.pending.append(len(self.tasks))
+            self.tasks.append(task)
+            self.results.append(None)
+
+    def _dispatch(self) -> None:
+        """Give idle workers the pending tasks; let them go once no task is left to come (a task
+        still running may add more through ``then``)."""
+        while self.idle:
+            more_may_come = self.then is not None and bool(self.holding)
+            if self.holder["interrupt"] or not (self.pending or more_may_come):
+                self.inboxes[self.idle.popleft()].put(None)
+            elif self.pending:
+                wid, i = self.idle.popleft(), self.pending.popleft()
+                self.holding[wid] = i
+                self.inboxes[wid].put((i, self.tasks[i]))
+            else:
+                break
 
     def _reap(self) -> None:
         """Workers that died without saying so: their job runs again once (on a new worker)."""
@@ -132,6 +164,8 @@ class _Pool:
             if p is None:
                 continue
             self.holder["pids"] = [q.pid for q in self.procs.values()]
+            if wid in self.idle:
+                self.idle.remove(wid)
             i = self.holding.pop(wid, None)
             if i is None:
                 continue
@@ -147,6 +181,8 @@ class _Pool:
                     "error": f"the worker process running this job died (exit code {p.exitcode}), "
                              f"{self.losses[i]} times",
                     "traceback": ""})
+                if self.then is not None:
+                    self._add(self.then(self.results[i]))
         if self.pending and not self.procs and not self.holder["interrupt"]:
             self._start_worker()
 

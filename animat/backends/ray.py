@@ -16,8 +16,8 @@ lost is run again once by Ray (``max_retries=1``); a second loss is a failed job
 
 With no ``address`` a local Ray is started (``num_cpus`` = ``--workers``, else one per
 core) on 127.0.0.1, without dashboard or usage statistics, and stopped by
-:meth:`RayBackend.close`; with one, the driver joins that cluster (the address
-``ray start --head`` printed).
+:meth:`RayBackend.close` (or, if the driver is killed, by :mod:`animat.backends.janitor`);
+with one, the driver joins that cluster (the address ``ray start --head`` printed).
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from . import BackendError, Progress, Result, Task, run_task
+from . import BackendError, Progress, Result, Task, Then, run_task
 
 RETRIES = 1  # a lost worker's task is run once more
 GRACE_S = 30.0  # after a stop request: how long running tasks get to return their checkpoints
@@ -55,6 +55,7 @@ class RayBackend:
     def __init__(self, address: str | None = None, num_cpus: int | None = None):
         self.address, self.num_cpus = address, num_cpus
         self._owned = False
+        self._janitor = None
 
     def connect(self):
         """Join (or start) Ray; returns the ``ray`` module."""
@@ -76,7 +77,8 @@ class RayBackend:
             else:
                 from .local import default_workers
 
-                ray.init(num_cpus=self.num_cpus or default_workers(), **quiet)
+                # "local": a new Ray even where RAY_ADDRESS or a `ray start` of this machine would be found
+                ray.init(address="local", num_cpus=self.num_cpus or default_workers(), **quiet)
         except (ConnectionError, RuntimeError, ValueError) as exc:
             where = f"at {self.address}" if self.address else "on this machine"
             hint = ""
@@ -85,6 +87,12 @@ class RayBackend:
                         "node's ~/.ray/auth_token on this machine)")
             raise BackendError(f"--backend ray: cannot start or join a Ray cluster {where}: {exc}{hint}") from None
         self._owned = True
+        if self.address is None:
+            from . import janitor
+
+            node = ray._private.worker._global_node
+            self._janitor = janitor.start([info.process.pid for infos in node.all_processes.values()
+                                           for info in infos if info.process is not None])
         return ray
 
     def close(self) -> None:
@@ -92,23 +100,39 @@ class RayBackend:
         if self._owned:
             import ray
 
+            from . import janitor
+
             ray.shutdown()
             self._owned = False
+            janitor.release(self._janitor)
+            self._janitor = None
 
-    def run(self, tasks: list[Task], progress: Progress, holder: dict[str, Any]) -> list[Result]:
+    def run(self, tasks: list[Task], progress: Progress, holder: dict[str, Any],
+            then: Then | None = None) -> list[Result]:
         if not tasks:
             return []
-        return self._run(self.connect(), tasks, progress, holder)
+        return self._run(self.connect(), list(tasks), progress, holder, then)
 
-    def _run(self, ray, tasks: list[Task], progress: Progress, holder: dict[str, Any]) -> list[Result]:
+    def cpus(self) -> int:
+        """The CPUs of the cluster (joined or started): how many one-CPU tasks run at once."""
+        return max(1, int(self.connect().cluster_resources().get("CPU", 1)))
+
+    def _run(self, ray, tasks: list[Task], progress: Progress, holder: dict[str, Any],
+             then: Then | None) -> list[Result]:
         coordinator = ray.remote(num_cpus=0)(Coordinator).remote()
         job_fn = ray.remote(max_retries=RETRIES, retry_exceptions=False)(run_remote)
-        docs: dict[int, Any] = {}
+        docs: dict[int, Any] = {}  # one copy of each scenario document in the object store
         refs = {}
-        for i, t in enumerate(tasks):
-            doc = docs.setdefault(id(t.doc), ray.put(t.doc))
-            refs[job_fn.remote(doc, t.job, job_inputs(t), coordinator, os.getcwd())] = i
         results: list[Result | None] = [None] * len(tasks)
+
+        def submit(i: int) -> None:
+            t = tasks[i]
+            if id(t.doc) not in docs:
+                docs[id(t.doc)] = ray.put(t.doc)
+            refs[job_fn.remote(docs[id(t.doc)], t.job, job_inputs(t), coordinator, os.getcwd())] = i
+
+        for i in range(len(tasks)):
+            submit(i)
         deadline = None
         while refs:
             if holder["interrupt"] and deadline is None:
@@ -122,6 +146,12 @@ class RayBackend:
             for ref in ready:
                 i = refs.pop(ref)
                 results[i] = self._collect(ray, ref, tasks[i])
+                more = then(results[i]) if then is not None else []
+                if more and not holder["interrupt"]:
+                    for task in more:
+                        tasks.append(task)
+                        results.append(None)
+                        submit(len(tasks) - 1)
             trials, ticks = ray.get(coordinator.take.remote())
             if trials or ticks:
                 progress(trials, ticks)

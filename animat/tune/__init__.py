@@ -62,16 +62,20 @@ def load_source(out: Path) -> dict:
 
 def tune(plan: Plan, subjects: list[Subject], source: dict, out: Path, storage: str | None = None,
          progress: bool = True, echo: Callable[[str], None] = print, join: bool = False,
-         workers: int = 1) -> TuneOutcome:
+         workers: int = 1, backend=None) -> TuneOutcome:
     """Tune every subject (new or resumed in ``out``), confirm each, and write the table. ``join``: only
     evaluate settings beside the process that runs the tuning (no confirmation, no table). ``workers``:
-    confirm that many variants at once, in worker processes."""
+    evaluate that many settings at once on ``backend`` (:mod:`animat.backends`; default: the local pool
+    of ``workers`` processes, this process for 1), and confirm that many variants at once (on a Ray
+    backend the confirmations' jobs go to Ray, one variant after the other)."""
     require_optuna()
+    from animat.backends import make_backend
     from animat.signals import Interrupts
 
     from .confirm import confirm
     from .outputs import draw_figures, write_trials
-    from .study import prepare_study, run_studies, storage_url
+    from .parallel import run_studies
+    from .study import prepare_study, storage_url
     from .table import make_rows, write_table
 
     out = Path(out)
@@ -85,7 +89,8 @@ def tune(plan: Plan, subjects: list[Subject], source: dict, out: Path, storage: 
             if s.skipped:
                 echo(f"{s.name}: not searched (the file does not set them): {', '.join(s.skipped)}")
         status = run_studies(plan, subjects, studies, outs, holder, echo if progress else (lambda _: None),
-                             wait=not join)
+                             wait=not join, backend=backend or make_backend("local", workers=workers),
+                             slots=workers)
     if status == "interrupted":
         return TuneOutcome(out, "interrupted")
     if join:
@@ -97,7 +102,8 @@ def tune(plan: Plan, subjects: list[Subject], source: dict, out: Path, storage: 
             draw_figures(study, s, plan.spec.objective.direction, where / "figures")
     if holder["interrupt"]:
         return TuneOutcome(out, "interrupted")
-    if workers > 1 and len(subjects) > 1:
+    on_ray = backend is not None and backend.name == "ray"
+    if workers > 1 and len(subjects) > 1 and not on_ray:
         import multiprocessing as mp
         from concurrent.futures import ProcessPoolExecutor
 
@@ -107,7 +113,8 @@ def tune(plan: Plan, subjects: list[Subject], source: dict, out: Path, storage: 
             holder["pids"] = list(pool._processes)  # a SIGINT of this process alone reaches the workers too
             confirmations = [f.result() for f in futures]
     else:
-        confirmations = [confirm(plan, s, study, where, progress) for s, study, where in zip(subjects, studies, outs)]
+        confirmations = [confirm(plan, s, study, where, progress, backend if on_ray else None)
+                         for s, study, where in zip(subjects, studies, outs)]
     if any(c.status == "interrupted" for c in confirmations):
         return TuneOutcome(out, "interrupted")
     rows = make_rows(plan, subjects, studies, confirmations)

@@ -28,9 +28,9 @@ class Confirmation:
         return stats(self.values)
 
 
-def confirm(plan: Plan, subject: Subject, study, out: Path, progress: bool) -> Confirmation:
+def confirm(plan: Plan, subject: Subject, study, out: Path, progress: bool, backend=None) -> Confirmation:
     """Write best.yaml and run it, the objective's sweep cell only, on the confirmation seeds
-    (``out/confirm/``; an interrupted confirmation resumes there)."""
+    (``out/confirm/``; an interrupted confirmation resumes there), in this process or on ``backend``."""
     from animat.dsl.loader import load_text
     from animat.dsl.validate import prepare
     from animat.runs import run_scenario
@@ -44,6 +44,6 @@ def confirm(plan: Plan, subject: Subject, study, out: Path, progress: bool) -> C
     run_dir = out / "confirm"
     run_dir.mkdir(parents=True, exist_ok=True)
     source = {"file": str(path), "text": text, "sets": sets, "quick": False}
-    outcome = run_scenario(scenario, source, run_dir, workers=1, progress=progress)
+    outcome = run_scenario(scenario, source, run_dir, workers=1, progress=progress, backend=backend)
     values = run_values(outcome.summary, plan.spec.objective.metric)
     return Confirmation(setting, float(best.value), values, outcome.status, run_dir)

@@ -22,17 +22,17 @@ def short(path: str) -> str:
 
 def write_trials(study, subject: Subject, path: Path) -> None:
     """Every setting: its number, state, objective (a pruned one's last intermediate value), the
-    tuning packs it ran, its wall time and its params."""
+    tuning packs it ran, its wall time, the error of a failed job of it, and its params."""
     params = list(subject.space)
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
-    w.writerow(["number", "state", "value", "packs", "seconds", *params])
+    w.writerow(["number", "state", "value", "packs", "seconds", "error", *params])
     for t in study.get_trials(deepcopy=False):
         if t.user_attrs.get("host") is None and t.state.name == "WAITING":
             continue
         value = t.value if t.value is not None else t.user_attrs.get("partial")
         w.writerow([t.number, t.state.name.lower(), "" if value is None else repr(float(value)),
-                    t.user_attrs.get("packs", ""), t.user_attrs.get("seconds", ""),
+                    t.user_attrs.get("packs", ""), t.user_attrs.get("seconds", ""), t.user_attrs.get("error", ""),
                     *[t.params.get(p, "") for p in params]])
     atomic_write(path, buf.getvalue())
 

@@ -16,7 +16,6 @@ import os
 import socket
 import time
 import warnings
-from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -25,7 +24,6 @@ import numpy as np
 
 from animat.metrics import stat
 
-from .space import distributions
 from .subject import Plan, Subject
 
 
@@ -48,8 +46,10 @@ def open_study(plan: Plan, subject: Subject, storage: str):
     seed = plan.tune_seed + done
     if spec.sampler == "random":
         sampler = optuna.samplers.RandomSampler(seed=seed)
-    else:
-        sampler = optuna.samplers.TPESampler(seed=seed, n_startup_trials=spec.startup, multivariate=True)
+    else:  # constant_liar: a setting still being evaluated (by a worker of this process or by another
+        # process) counts as a bad one, so a setting asked while others run is not drawn next to them
+        sampler = optuna.samplers.TPESampler(seed=seed, n_startup_trials=spec.startup, multivariate=True,
+                                             constant_liar=True)
     pruner = (optuna.pruners.MedianPruner(n_startup_trials=5, n_warmup_steps=0) if spec.pruner == "median"
               else optuna.pruners.NopPruner())
     return optuna.create_study(study_name=subject.name, storage=rdb, sampler=sampler, pruner=pruner,
@@ -96,50 +96,90 @@ def run_values(summary: dict, metric: str) -> np.ndarray:
 
 @dataclass
 class Evaluation:
-    status: str  # complete | pruned | interrupted | nan
+    status: str  # complete | pruned | interrupted | nan | failed
     value: float | None
     packs: int
     seconds: float
+    error: dict | None = None  # failed: the job's error, module and traceback
 
 
-def evaluate_trial(plan: Plan, subject: Subject, trial, out: Path, holder: dict) -> Evaluation:
-    """Evaluate one Optuna trial's setting on the tuning seeds, pack by pack, reporting the objective
-    over the seeds done so far after each pack to the trial (the pruner's intermediate values)."""
-    return evaluate_setting(plan, subject, dict(trial.params), out, holder, trial)
+class SettingRun:
+    """One setting's evaluation on the tuning seeds, pack by pack, as jobs for a backend.
+
+    :meth:`tasks` gives the jobs of the next pack still to run (a job whose part is in the setting's
+    directory has run); once they are back, :meth:`tasks` scores the pack — the objective over the
+    seeds done so far, reported to ``trial`` as the intermediate value at step k for the pruner — and
+    gives the next pack's jobs, or none when the evaluation is over (:attr:`status` says how)."""
+
+    def __init__(self, plan: Plan, subject: Subject, setting: dict[str, Any], out: Path, trial=None):
+        from animat.dsl.validate import validate
+        from animat.rundir import plan_jobs
+
+        spec = plan.spec
+        self.plan, self.trial = plan, trial
+        doc = subject.document(setting, plan.tune_seed, spec.runs, spec.objective.where, bare=True)
+        self.scenario = validate(doc)
+        self.where = setting_dir(out, setting)
+        size = math.ceil(spec.runs / spec.packs)
+        jobs = sorted(plan_jobs(self.scenario, size), key=lambda j: (j.runs[0], j.cell))
+        self.packs = [[j for j in jobs if j.runs[0] == start] for start in sorted({j.runs[0] for j in jobs})]
+        self.k, self.done, self.value = 0, [], None
+        self.status: str | None = None
+        self.error: dict | None = None
+        self.t0 = time.perf_counter()
+
+    def tasks(self) -> list:
+        from animat.backends import Task
+        from animat.rundir import RunDir
+
+        while self.status is None:
+            todo = [j for j in self.packs[self.k] if not RunDir(self.where).part(j).exists()]
+            if todo:
+                return [Task(self.scenario.doc, j, self.where) for j in todo]
+            self._score_pack()
+        return []
+
+    def fail(self, error: dict | None) -> None:
+        self.status, self.error = "failed", error
+
+    def _score_pack(self) -> None:
+        from animat.runs import finish
+
+        spec = self.plan.spec
+        self.done += self.packs[self.k]
+        self.k += 1
+        summary = finish(self.scenario, self.done, self.where, "complete", figures=False).summary
+        self.value = stat(run_values(summary, spec.objective.metric), spec.objective.summary)
+        if math.isnan(self.value):
+            self.status, self.value = "nan", None
+        elif self.k == len(self.packs):
+            self.status = "complete"
+        elif self.trial is not None:
+            self.trial.report(self.value, self.k)
+            if self.trial.should_prune():
+                self.status = "pruned"
+
+    def evaluation(self) -> Evaluation:
+        return Evaluation(self.status or "interrupted", self.value if self.status else None, self.k,
+                          time.perf_counter() - self.t0, self.error)
 
 
 def evaluate_setting(plan: Plan, subject: Subject, setting: dict[str, Any], out: Path, holder: dict,
                      trial=None) -> Evaluation:
-    """The objective of ``setting`` on the tuning seeds (``trial``: where to report and ask to prune)."""
-    from animat.dsl.validate import validate
-    from animat.rundir import RunDir, plan_jobs
-    from animat.runs import finish, run_job
+    """The objective of ``setting`` on the tuning seeds, evaluated in this process (``trial``: where to
+    report and ask to prune). :mod:`animat.tune.parallel` runs several settings' jobs on a backend."""
+    from animat.backends import run_task
 
-    spec = plan.spec
-    doc = subject.document(setting, plan.tune_seed, spec.runs, spec.objective.where, bare=True)
-    scenario = validate(doc)
-    where = setting_dir(out, setting)
-    size = math.ceil(spec.runs / spec.packs)
-    jobs = sorted(plan_jobs(scenario, size), key=lambda j: (j.runs[0], j.cell))
-    packs = [[j for j in jobs if j.runs[0] == start] for start in sorted({j.runs[0] for j in jobs})]
-    t0, done, value = time.perf_counter(), [], None
-    for k, pack in enumerate(packs, start=1):
-        for job in pack:
-            if RunDir(where).part(job).exists():
-                continue
-            if holder["interrupt"] or run_job(scenario.doc, job, where, holder=holder) != "complete":
-                return Evaluation("interrupted", None, k - 1, time.perf_counter() - t0)
-        done += pack
-        summary = finish(scenario, done, where, "complete", figures=False).summary
-        v = run_values(summary, spec.objective.metric)
-        value = stat(v, spec.objective.summary)
-        if math.isnan(value):
-            return Evaluation("nan", None, k, time.perf_counter() - t0)
-        if k < len(packs) and trial is not None:
-            trial.report(value, k)
-            if trial.should_prune():
-                return Evaluation("pruned", value, k, time.perf_counter() - t0)
-    return Evaluation("complete", value, len(packs), time.perf_counter() - t0)
+    run = SettingRun(plan, subject, setting, out, trial)
+    while tasks := run.tasks():
+        for task in tasks:
+            result = run_task(task, None, holder) if not holder["interrupt"] else None
+            if result is None or result.status == "interrupted":
+                return run.evaluation()
+            if result.status == "failed":
+                run.fail(result.error)
+                return run.evaluation()
+    return run.evaluation()
 
 
 def _alive(pid: int) -> bool:
@@ -152,15 +192,21 @@ def _alive(pid: int) -> bool:
     return True
 
 
+def spent(t) -> bool:
+    """A failed trial that used its setting: its objective was NaN, or a job of it failed (raised, or
+    lost its worker twice). An interrupted one did not: it is queued again."""
+    return bool(t.user_attrs.get("nan") or t.user_attrs.get("error"))
+
+
 def used(study) -> int:
-    """Settings that count against the budget: finished, pruned, failed on the objective, or running."""
+    """Settings that count against the budget: finished, pruned, failed (NaN or a failed job), or running."""
     from optuna.trial import TrialState
 
     n = 0
     for t in study.get_trials(deepcopy=False):
         if t.state in (TrialState.COMPLETE, TrialState.PRUNED, TrialState.RUNNING):
             n += 1
-        elif t.state == TrialState.FAIL and t.user_attrs.get("nan"):
+        elif t.state == TrialState.FAIL and spent(t):
             n += 1
     return n
 
@@ -194,40 +240,14 @@ def prepare_study(plan: Plan, subject: Subject, storage: str):
     return study
 
 
-def evaluate_next(plan: Plan, subject: Subject, study, out: Path, holder: dict) -> tuple[int, Evaluation]:
-    """Ask the study for a setting (a queued one first), evaluate it and tell the study the result."""
-    from optuna.trial import TrialState
-
-    from .outputs import write_trials
-
-    trial = study.ask(distributions(subject.space))
-    trial.set_user_attr("host", socket.gethostname())
-    trial.set_user_attr("pid", os.getpid())
-    ev = evaluate_trial(plan, subject, trial, out, holder)
-    trial.set_user_attr("seconds", round(ev.seconds, 3))
-    trial.set_user_attr("packs", ev.packs)
-    if ev.status == "interrupted":
-        study.tell(trial, state=TrialState.FAIL)
-        study.enqueue_trial(trial.params, user_attrs={"resumes": trial.number})
-    elif ev.status == "nan":
-        trial.set_user_attr("nan", True)
-        study.tell(trial, state=TrialState.FAIL)
-    elif ev.status == "pruned":
-        trial.set_user_attr("partial", ev.value)
-        study.tell(trial, state=TrialState.PRUNED)
-    else:
-        study.tell(trial, ev.value)
-    write_trials(study, subject, out / "trials.csv")
-    return trial.number, ev
-
-
 def counted(study, budget: int) -> list:
-    """The first ``budget`` settings that count (finished, pruned, NaN), in order: settings past the
-    budget (another process's, or an earlier run's with a larger budget) do not take part."""
+    """The first ``budget`` settings that count (finished, pruned, NaN, failed), in order of their trial
+    numbers: settings past the budget (another process's, or an earlier run's with a larger budget) do
+    not take part."""
     from optuna.trial import TrialState
 
     keep = [t for t in study.get_trials(deepcopy=False) if t.state in (TrialState.COMPLETE, TrialState.PRUNED)
-            or (t.state == TrialState.FAIL and t.user_attrs.get("nan"))]
+            or (t.state == TrialState.FAIL and spent(t))]
     return keep[:budget]
 
 
@@ -240,36 +260,18 @@ def best_trial(study, budget: int, direction: str):
     return (max if direction == "maximize" else min)(done, key=lambda t: t.value)
 
 
-def run_studies(plan: Plan, subjects: list[Subject], studies: list, outs: list[Path], holder: dict,
-                echo: Callable[[str], None], wait: bool = True) -> str:
-    """Evaluate settings until every subject's budget is used, always the subject with the fewest
-    so far: stopped at any time, the variants have had (nearly) equal budgets. ``wait``: then wait for
-    other processes' settings of these studies to finish. Returns ``complete`` or ``interrupted``."""
-    budget = plan.spec.settings
-    while not holder["interrupt"]:
-        pending = [i for i, st in enumerate(studies) if used(st) < budget]
-        if not pending:
-            break
-        i = min(pending, key=lambda k: used(studies[k]))
-        number, ev = evaluate_next(plan, subjects[i], studies[i], outs[i], holder)
-        if ev.status == "interrupted":
-            break
-        echo(_line(studies[i], subjects[i], number, ev, budget, plan.spec.objective.direction))
-    if holder["interrupt"]:
-        return "interrupted"
-    while wait and any(others_running(st) for st in studies):  # another process still evaluates settings
-        if holder["interrupt"]:
-            return "interrupted"
-        time.sleep(2.0)
-    return "complete"
-
-
-def _line(study, subject: Subject, number: int, ev: Evaluation, budget: int, direction: str) -> str:
+def setting_line(study, subject: Subject, number: int, ev: Evaluation, budget: int, direction: str) -> str:
     try:
         best = f"best {best_trial(study, budget, direction).value:.4g}"
     except ValueError:
         best = "no best yet"
-    what = {"complete": f"{ev.value:.4g}", "pruned": f"pruned after {ev.packs} pack(s) at {ev.value:.4g}",
-            "nan": "objective NaN"}[ev.status]
+    if ev.status == "complete":
+        what = f"{ev.value:.4g}"
+    elif ev.status == "pruned":
+        what = f"pruned after {ev.packs} pack(s) at {ev.value:.4g}"
+    elif ev.status == "nan":
+        what = "objective NaN"
+    else:
+        what = f"failed: {(ev.error or {}).get('error', 'a job failed')}"
     n = len(counted(study, budget))
     return f"{subject.name}: setting {n}/{budget} (#{number}) {what} ({best}) {ev.seconds:.1f} s"

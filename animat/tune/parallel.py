@@ -1,0 +1,156 @@
+"""Evaluating settings in parallel: several Optuna trials in flight, their jobs on one backend.
+
+:func:`run_studies` keeps ``slots`` settings in flight (``animat tune --workers N``). Each is an
+Optuna trial asked from the shared study (``study.ask``) and evaluated by a
+:class:`~animat.tune.study.SettingRun`, whose jobs — one per pack of tuning seeds (and sweep
+cell) — go to the backend (:mod:`animat.backends`: this process, the local pool or Ray). As a
+setting's last job comes back the driver scores it, tells the study (``study.tell``) and asks
+for the next setting at once, so no worker waits for the slowest setting. Only the driver
+talks to the study; workers only run jobs.
+
+Which settings are drawn: the random sampler draws a trial's params when it is asked, in ask
+order, whatever is finished by then, so with ``sampler: random`` the settings and their
+objectives are the same at any ``--workers`` and on any backend. TPE models the settings told
+so far, and treats those still in flight as bad ones (``constant_liar``): which settings it
+draws depends on the order they finish in, so a TPE study at ``--workers 2`` is not the one at
+``--workers 1``, nor always the same twice; each setting's objective is still the one its
+params give (the engine's determinism). The median pruner likewise judges a setting against
+the settings that reported before it.
+"""
+
+from __future__ import annotations
+
+import os
+import socket
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from .space import distributions
+from .study import Evaluation, SettingRun, others_running, setting_line, used
+from .subject import Plan, Subject
+
+
+@dataclass
+class Flight:
+    """A setting in flight: its study, trial and evaluation, and the jobs of it not yet back."""
+
+    index: int  # which subject
+    trial: Any
+    run: SettingRun
+    outstanding: int = 0
+    stopped: bool = False  # a job of it came back interrupted
+    error: dict | None = None  # a job of it failed
+    tasks: list = field(default_factory=list)
+
+
+def run_studies(plan: Plan, subjects: list[Subject], studies: list, outs: list[Path], holder: dict,
+                echo: Callable[[str], None], wait: bool = True, backend=None, slots: int = 1) -> str:
+    """Evaluate settings until every subject's budget is used, ``slots`` at a time, each new one for
+    the subject with the fewest so far (running ones included): stopped at any time, the variants
+    have had (nearly) equal budgets. ``wait``: then wait for other processes' settings of these
+    studies. Returns ``complete`` or ``interrupted`` (the settings in flight are then marked failed
+    in their study and queued again with the same params, to resume from their checkpoints)."""
+    from animat.backends import make_backend
+
+    backend = backend or make_backend("local", workers=1)
+    budget = plan.spec.settings
+    flights: list[Flight] = []
+    owner: dict[int, Flight] = {}  # id(task) → its setting
+
+    def send(f: Flight, tasks: list) -> list:
+        f.tasks, f.outstanding = tasks, len(tasks)  # f.tasks keeps them alive: their ids stay theirs
+        for t in tasks:
+            owner[id(t)] = f
+        return tasks
+
+    def land(f: Flight) -> None:
+        flights.remove(f)
+        tell(plan, subjects[f.index], studies[f.index], outs[f.index], f.trial, f.run.evaluation(), echo)
+
+    def launch() -> list:
+        new: list = []
+        while len(flights) < slots and not holder["interrupt"]:
+            pending = [i for i, st in enumerate(studies) if used(st) < budget]
+            if not pending:
+                break
+            i = min(pending, key=lambda k: used(studies[k]))
+            trial = studies[i].ask(distributions(subjects[i].space))
+            trial.set_user_attr("host", socket.gethostname())
+            trial.set_user_attr("pid", os.getpid())
+            f = Flight(i, trial, SettingRun(plan, subjects[i], dict(trial.params), outs[i], trial))
+            flights.append(f)
+            tasks = f.run.tasks()
+            if tasks:
+                new += send(f, tasks)
+            else:  # every job of it had run (a resumed setting): scored already
+                land(f)
+        return new
+
+    def then(result) -> list:
+        f = owner.pop(id(result.task))
+        f.outstanding -= 1
+        if result.status == "failed" and f.error is None:
+            f.error = result.error
+        elif result.status == "interrupted":
+            f.stopped = True
+        if f.outstanding or f.stopped:
+            return []  # the rest of its jobs are still out, or it resumes later
+        if f.error is not None:
+            f.run.fail(f.error)
+        elif tasks := f.run.tasks():  # the next pack, unless the pruner stopped it
+            return [] if holder["interrupt"] else send(f, tasks)
+        land(f)
+        return launch()
+
+    tasks = launch()
+    if tasks:
+        backend.run(tasks, lambda trials, ticks: None, holder, then)
+    from optuna.trial import TrialState
+
+    for f in list(flights):  # interrupted: failed in the study, queued again with the same params
+        flights.remove(f)
+        ev = f.run.evaluation()
+        _attrs(f.trial, ev)
+        studies[f.index].tell(f.trial, state=TrialState.FAIL)
+        studies[f.index].enqueue_trial(f.trial.params, user_attrs={"resumes": f.trial.number})
+    if holder["interrupt"]:
+        return "interrupted"
+    while wait and any(others_running(st) for st in studies):  # another process still evaluates settings
+        if holder["interrupt"]:
+            return "interrupted"
+        time.sleep(2.0)
+    return "complete"
+
+
+def _attrs(trial, ev: Evaluation) -> None:
+    trial.set_user_attr("seconds", round(ev.seconds, 3))
+    trial.set_user_attr("packs", ev.packs)
+
+
+def tell(plan: Plan, subject: Subject, study, out: Path, trial, ev: Evaluation, echo: Callable[[str], None]) -> None:
+    """Tell the study how the setting ended, rewrite trials.csv and print its line."""
+    from optuna.trial import TrialState
+
+    from .outputs import write_trials
+
+    _attrs(trial, ev)
+    if ev.status == "nan":
+        trial.set_user_attr("nan", True)
+        study.tell(trial, state=TrialState.FAIL)
+    elif ev.status == "failed":
+        error = ev.error or {}
+        trial.set_user_attr("error", error.get("error") or "a job failed")
+        for key in ("module", "type", "traceback"):
+            if error.get(key):
+                trial.set_user_attr(key, error[key])
+        study.tell(trial, state=TrialState.FAIL)
+    elif ev.status == "pruned":
+        trial.set_user_attr("partial", ev.value)
+        study.tell(trial, state=TrialState.PRUNED)
+    else:
+        study.tell(trial, ev.value)
+    write_trials(study, subject, out / "trials.csv")
+    echo(setting_line(study, subject, trial.number, ev, plan.spec.settings, plan.spec.objective.direction))
