@@ -16,8 +16,16 @@ Printed, as ``RATIO <name> <median> (min <min>, max <max>)`` over the repeats:
   sweep with one run of one walk per cell — the whole fixed cost of a task on each backend
   (validating the scenario and building the simulation included).
 
+Then a tuning study (``animat tune``, random search, ``--settings`` settings of TD(λ)'s rate
+and λ on the same walk, 4 seeds × ``--tune-trials`` walks a setting) is run three ways:
+one setting at a time in this process, ``--workers`` settings at once on the local pool, and
+on Ray; the three must find the same settings with the same objectives. Printed:
+``RATIO tune_pool_over_one_wall`` and ``RATIO tune_ray_over_one_wall`` (each study's wall time,
+confirmation excluded, over the one-process study's; with ``--repeats`` repeats).
+
 Not a test: it never fails because a machine is slow (it fails only if the numbers differ).
-``python benchmarks/backends.py [--workers 2 --repeats 3 --runs 20 --trials 300]``.
+``python benchmarks/backends.py [--workers 2 --repeats 3 --runs 20 --trials 300 --settings 8
+--tune-trials 800]`` (``--settings 0``: no tuning study).
 """
 
 from __future__ import annotations
@@ -69,6 +77,50 @@ def timed(folder: Path, text: str, backend) -> tuple[float, str, int]:
     return wall, (out / "metrics.csv").read_text(), len(scenario.cells)
 
 
+STUDY = textwrap.dedent("""\
+    name: bench-tune
+    seed: 1988
+    runs: 4
+    world: {{type: random_walk, states: 5}}
+    agent:
+      modules:
+        code: {{type: onehot, inputs: {{index: world.state}}, size: 5}}
+        critic: {{type: td_critic, inputs: {{features: code.out, reward: world.reward, done: world.done}},
+                 gamma: 1.0, lam: 0.3, lr: {{linear: [0.1, 0.0], over: {over}}}, initial_value: 0.5}}
+    schedule: {{trials: {trials}}}
+    metrics:
+      - {{name: rms_error, rms: [critic.weights, world.ideal], summary: last}}
+    tune:
+      space:
+        agent.modules.critic.lr: {{log: [0.01, 0.5]}}
+        agent.modules.critic.lam: {{uniform: [0.0, 1.0]}}
+      objective: {{metric: rms_error, direction: minimize}}
+      settings: {settings}
+      sampler: random
+    """)
+
+
+def tuned(folder: Path, text: str, backend, workers: int) -> tuple[float, list]:
+    """(wall seconds of the settings, [(trial number, params, objective)]) of one tuning study."""
+    from animat.signals import Interrupts
+    from animat.tune import load_plan
+    from animat.tune.parallel import run_studies
+    from animat.tune.study import prepare_study, storage_url
+
+    folder.mkdir(parents=True)
+    file = folder / "tune.yaml"
+    file.write_text(text)
+    plan, subjects = load_plan(str(file), text, [], [])
+    t0 = time.perf_counter()
+    with Interrupts() as holder:
+        study = prepare_study(plan, subjects[0], storage_url(folder))
+        status = run_studies(plan, subjects, [study], [folder], holder, lambda _: None, backend=backend,
+                             slots=workers)
+    wall = time.perf_counter() - t0
+    assert status == "complete", status
+    return wall, [(t.number, t.params, t.value) for t in study.trials]
+
+
 def ratio_line(name: str, values: list[float]) -> str:
     return f"RATIO {name} {statistics.median(values):.3f} (min {min(values):.3f}, max {max(values):.3f})"
 
@@ -79,6 +131,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--runs", type=int, default=20)
     ap.add_argument("--trials", type=int, default=300)
+    ap.add_argument("--settings", type=int, default=8)
+    ap.add_argument("--tune-trials", type=int, default=800)
     args = ap.parse_args(argv)
     pool = make_backend("local", workers=args.workers)
     ray = RayBackend(num_cpus=args.workers)
@@ -104,6 +158,20 @@ def main(argv: list[str] | None = None) -> int:
                     return 1
                 print(f"repeat {r + 1}: pool {walls['pool'][-1]:.2f} s, ray {walls['ray'][-1]:.2f} s "
                       f"({tasks} tasks, {args.runs} runs × {args.trials} trials each); metrics.csv identical")
+            study = STUDY.format(settings=args.settings, trials=args.tune_trials, over=args.tune_trials * 10)
+            ways = [("one", make_backend("local", workers=1), 1), ("pool", pool, args.workers),
+                    ("ray", ray, args.workers)]
+            for r in range(args.repeats if args.settings else 0):
+                found = {}
+                for name, backend, workers in ways[r % 3:] + ways[:r % 3]:  # each first in turn
+                    wall, found[name] = tuned(Path(tmp) / f"tune-{name}-{r}", study, backend, workers)
+                    walls[f"tune_{name}"] = walls.get(f"tune_{name}", []) + [wall]
+                if not found["one"] == found["pool"] == found["ray"]:
+                    print("the tuning studies differ between the backends", file=sys.stderr)
+                    return 1
+                print(f"tune repeat {r + 1}: one process {walls['tune_one'][-1]:.2f} s, pool "
+                      f"{walls['tune_pool'][-1]:.2f} s, ray {walls['tune_ray'][-1]:.2f} s ({args.settings} settings, "
+                      f"{args.workers} at once, 4 runs × {args.tune_trials} trials each); same settings and objectives")
     finally:
         ray.close()
     per_task = args.workers / tasks * 1000
@@ -111,6 +179,9 @@ def main(argv: list[str] | None = None) -> int:
     print(ratio_line("ray_extra_ms_per_task", [(r - p) * per_task for r, p in zip(walls["ray"], walls["pool"])]))
     print(ratio_line("pool_empty_task_ms", [w * per_task for w in walls["pool_empty"]]))
     print(ratio_line("ray_empty_task_ms", [w * per_task for w in walls["ray_empty"]]))
+    if walls.get("tune_one"):
+        print(ratio_line("tune_pool_over_one_wall", [p / o for p, o in zip(walls["tune_pool"], walls["tune_one"])]))
+        print(ratio_line("tune_ray_over_one_wall", [r / o for r, o in zip(walls["tune_ray"], walls["tune_one"])]))
     return 0
 
 
