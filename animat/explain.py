@@ -149,7 +149,7 @@ def trace_tick(scenario, run: int, phase: str | None, trial: int, tick: int) -> 
 
         return traced
 
-    sim.plan = [(wrap(i, step), x, ctx) for i, (step, x, ctx) in enumerate(sim.plan)]
+    sim.wrap_steps(lambda i, name, step: wrap(i, step))
     if not order:
         raise ValueError("the scenario has no modules to trace")
     sim.run()

@@ -60,6 +60,8 @@ class Phase:
     stops: list
     frozen: frozenset = frozenset()  # modules that do not learn in this phase
     commands: dict = field(default_factory=dict)  # world command -> Ref, this phase's own
+    skip: frozenset = frozenset()  # modules that do not step in this phase
+    streams: str = "run"  # "trial": every random stream restarts at each trial of the phase
 
 
 class Simulation:
@@ -98,16 +100,18 @@ class Simulation:
         self._own_ctx = {n: StepContext(False, False, self.ctx.active, self.ctx.t, self.ctx.trial)
                          for n in self.modules if n in sometimes}
         self._ctx_of = {n: self._own_ctx.get(n, self.ctx) for n in self.modules}
-        self._end_trial_hooks = [(m.end_trial, self._ctx_of[n]) for n, m in self.modules.items()
-                                 if type(m).end_trial is not Module.end_trial]
+        self._all_end_trial_hooks = [(n, m.end_trial, self._ctx_of[n]) for n, m in self.modules.items()
+                                     if type(m).end_trial is not Module.end_trial]
+        self._end_trial_hooks = [(hook, c) for _, hook, c in self._all_end_trial_hooks]
 
         # wiring: every input is the producer's own output array, or a prev() buffer
         self.prev: dict[Ref, np.ndarray] = {}
         self.prev_pairs: list[tuple[np.ndarray, np.ndarray]] = []
-        self.plan = []
+        self._steps = []  # (name, step, inputs, context) in topological order
         for name in graph.order:
             x = {port: self.port_array(ref) for port, ref in graph.sources[name].items()}
-            self.plan.append((self.modules[name].step, x, self._ctx_of[name]))
+            self._steps.append((name, self.modules[name].step, x, self._ctx_of[name]))
+        self.plan = [(step, x, c) for _, step, x, c in self._steps]
         self._commands = dict(graph.commands)
         self._bind_commands({})
 
@@ -116,7 +120,7 @@ class Simulation:
             Phase(p.name, p.trials, p.max_steps or spec.schedule.max_steps, p.learn, p.deterministic,
                   (scenario.phase_world_params[i] if spec.schedule.phases else scenario.world_params),
                   list(spec.schedule.stop) + list(p.stop), frozenset(p.frozen),
-                  {c: parse_ref(t) for c, t in p.commands.items()})
+                  {c: parse_ref(t) for c, t in p.commands.items()}, frozenset(p.skip), p.streams)
             for i, p in enumerate(phases)
         ]
         for ph in self.phases:  # a phase's prev() command gets its buffer now: the checkpoint layout is fixed
@@ -181,15 +185,27 @@ class Simulation:
         for cmd, ref in {**self._commands, **own}.items():
             self.world.cmd[cmd] = self.port_array(ref)
 
+    def wrap_steps(self, wrap) -> None:
+        """Replace each module's step by ``wrap(i, name, step)`` (i its place in the topological order), in
+        every phase (a tracer's hook)."""
+        self._steps = [(n, wrap(i, n, step), x, c) for i, (n, step, x, c) in enumerate(self._steps)]
+        self.plan = [(step, x, c) for _, step, x, c in self._steps]
+
     def _sync_contexts(self, ph: Phase) -> None:
-        """The phase's flags into the shared context and every frozen module's own, and its commands."""
+        """The phase's flags into the shared context and every frozen module's own, its commands, and the
+        modules that step in it."""
         self._bind_commands(ph.commands)
+        self.plan = [(step, x, c) for name, step, x, c in self._steps if name not in ph.skip]
+        self._end_trial_hooks = [(hook, c) for name, hook, c in self._all_end_trial_hooks if name not in ph.skip]
         self.ctx.learn, self.ctx.deterministic = ph.learn, ph.deterministic
         for name, c in self._own_ctx.items():
             c.learn = ph.learn and name not in self._frozen and name not in ph.frozen
             c.deterministic = ph.deterministic
 
     def _reset_rows(self, mask: np.ndarray) -> None:
+        if self.phases[self.phase].streams == "trial":
+            for rng in self._rngs.values():
+                rng.restart(mask, self.phase, self.trial_in_phase)
         self.world.reset(mask)
         for reset in self._resets:
             reset(mask)

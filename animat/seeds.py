@@ -18,9 +18,10 @@ def stable_id(name: str) -> int:
     return zlib.crc32(name.encode("utf-8"))
 
 
-def generator(seed: int, run: int, name: str) -> np.random.Generator:
-    """The Generator of component ``name`` in run ``run``."""
-    return np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(run, stable_id(name)))))
+def generator(seed: int, run: int, name: str, *key: int) -> np.random.Generator:
+    """The Generator of component ``name`` in run ``run`` (with ``key``: of one trial, e.g. (phase, trial))."""
+    return np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed,
+                                                                      spawn_key=(run, stable_id(name), *key))))
 
 
 class RunStreams:
@@ -35,6 +36,7 @@ class RunStreams:
     CHUNK = 512
 
     def __init__(self, seed: int, runs: np.ndarray, name: str):
+        self.seed, self.name = seed, name
         self.runs = np.asarray(runs, dtype=np.int64)
         self.gens = [generator(seed, int(r), name) for r in self.runs]
         B = len(self.runs)
@@ -70,6 +72,15 @@ class RunStreams:
         out = buf[self._rows[:, None], idx]
         pos += k if mask is None else k * mask
         return out
+
+    def restart(self, mask: np.ndarray, phase: int, trials: np.ndarray) -> None:
+        """Give each row of ``mask`` the stream of its trial ``trials[row]`` of phase ``phase`` (a phase with
+        ``streams: trial``): what a trial draws then depends on neither the earlier trials' lengths nor the
+        other modules, so variants that differ after some tick still start every trial alike."""
+        for b in np.flatnonzero(mask):
+            self.gens[b] = generator(self.seed, int(self.runs[b]), self.name, phase, int(trials[b]))
+            for pos in self._pos.values():
+                pos[b] = self.CHUNK
 
     def generator(self, row: int) -> np.random.Generator:
         """The raw Generator of one row, for irregular draws (e.g. at build or reset)."""

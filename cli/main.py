@@ -209,6 +209,12 @@ def replay(
     cell: int | None = typer.Option(None, "--cell", min=0, help="Which sweep cell (default: the first)."),
     fps: int = typer.Option(20, "--fps", min=1, help="Frames per second."),
     every: int = typer.Option(1, "--every", min=1, help="Draw every N-th recorded step."),
+    colour: str | None = typer.Option(None, "--colour", help="A recorded integer port (e.g. choose.winner): "
+                                      "colour the path by its value."),
+    labels: str | None = typer.Option(None, "--labels", help="Comma-separated names of the --colour values "
+                                      "0, 1, … (e.g. none,frames,routes,homing)."),
+    estimate: str | None = typer.Option(None, "--estimate", help="A recorded (2,) point in the robot's frame "
+                                        "(e.g. choose.goal): drawn as a red × where it puts the goal."),
 ) -> None:
     """Render a recorded arena trial as an animation, headless (matplotlib)."""
     from animat.plots.arena import replay as render
@@ -248,7 +254,8 @@ def replay(
     try:
         with bar:
             frames = render(scenario, probes, out, trial - 1, run=run, phase=phase, cell=cell, fps=fps, every=every,
-                            progress=advance)
+                            progress=advance, colour=colour, estimate=estimate,
+                            labels=labels.split(",") if labels else None)
     except ValueError as exc:
         typer.echo(str(exc), err=True)
         raise typer.Exit(2) from None

@@ -82,7 +82,12 @@ class PhaseSpec(Strict):
                               "(the others learn as learn: says)")
     commands: dict[str, str] = Field(default_factory=dict, description="world command -> module.port for this "
                                      "phase (the others as agent.commands)")
+    skip: list[str] = Field(default_factory=list, description="modules that do not step in this phase (nothing "
+                            "that steps may read them; their outputs keep their last values)")
     world: dict[str, Any] = Field(default_factory=dict, description="world param overrides")
+    streams: Literal["run", "trial"] = Field("run", description="run: each component's random stream runs on "
+                                             "through the phase; trial: it restarts at every trial from (run, "
+                                             "phase, trial), so trials are alike whatever came before")
     stop: list[StopSpec] = Field(default_factory=list)
 
 

@@ -187,6 +187,7 @@ def validate(doc: Document, axes: list[str] | None = None) -> Scenario:
         problems += size_problems(spec, graph, doc)
         problems += _frozen_problems(spec, doc)
         problems += _phase_command_problems(spec, graph, world, doc)
+        problems += _skip_problems(spec, graph, doc)
     if problems:
         raise ScenarioError(_said_once(problems))
     scenario = Scenario(doc, spec, world_cls, world_params, phase_world_params, module_classes,
@@ -225,6 +226,41 @@ def _phase_command_problems(spec: ScenarioSpec, graph: Graph, world, doc: Docume
             if graph.shapes[(ref.module, ref.port)] != want:
                 problems.append(doc.problem(path, f"shape mismatch: world command '{cmd}' expects {want} but "
                                             f"{ref} gives {graph.shapes[(ref.module, ref.port)]}"))
+    return problems
+
+
+def _skip_problems(spec: ScenarioSpec, graph: Graph, doc: Document) -> list[Problem]:
+    """A phase's ``skip:`` names modules whose outputs nothing that steps in the phase reads: not another
+    module, not the phase's commands, not a metric of the phase."""
+    from ..graph import parse_ref
+
+    problems: list[Problem] = []
+    names = list(spec.agent.modules)
+    for i, ph in enumerate(spec.schedule.phases):
+        skipped = set(ph.skip)
+        for k, n in enumerate(ph.skip):
+            if n not in names:
+                problems.append(doc.problem(("schedule", "phases", i, "skip", k), f"unknown module '{n}'"
+                                            f"{suggest(n, names)}"))
+                continue
+            readers = sorted(m for m, srcs in graph.sources.items() if m not in skipped
+                             and any(ref.module == n for ref in srcs.values()))
+            if readers:
+                problems.append(doc.problem(("schedule", "phases", i, "skip", k),
+                                            f"'{n}' cannot be skipped in phase '{ph.name}': {', '.join(readers)} "
+                                            "read its outputs and step (skip them too)"))
+            commands = {**{c: str(r) for c, r in graph.commands.items()}, **ph.commands}
+            for cmd, text in commands.items():
+                ref = parse_ref(text)
+                if ref is not None and ref.module == n:
+                    problems.append(doc.problem(("schedule", "phases", i, "skip", k),
+                                                f"'{n}' cannot be skipped in phase '{ph.name}': the world's "
+                                                f"command '{cmd}' comes from {text}"))
+            for j, m in enumerate(spec.metrics):
+                ref = parse_ref(m.port) if m.port else None
+                if ref is not None and ref.module == n and m.phase in (None, ph.name):
+                    problems.append(doc.problem(("metrics", j, "port"), f"metric '{m.name}' reads {m.port}, but "
+                                                f"'{n}' is skipped in phase '{ph.name}'"))
     return problems
 
 

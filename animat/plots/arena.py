@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import ClassVar, Literal
+from typing import Any, ClassVar, Literal
 
 import numpy as np
 from pydantic import Field
@@ -41,6 +41,46 @@ def trial_obstacles(scenario, run: int, phase: int, trial: int) -> tuple[object,
     runs = np.array([run])
     w.setup(BuildContext(1, scenario.spec.seed, runs, {}, w.dims({}), RunStreams(scenario.spec.seed, runs, "world")))
     return params, w.layout(0, trial)
+
+
+def trial_landmarks(scenario, run: int, phase: int, trial: int) -> np.ndarray:
+    """(N, 2) positions of every landmark (fixed, then random) of ``trial`` of run ``run``, as the world
+    placed them."""
+    from ..module import BuildContext
+    from ..seeds import RunStreams
+    from ..worlds.arena import Arena
+
+    params = arena_params(scenario, phase)
+    w = Arena("world", params)
+    runs = np.array([run])
+    w.setup(BuildContext(1, scenario.spec.seed, runs, {}, w.dims({}), RunStreams(scenario.spec.seed, runs, "world")))
+    fixed = np.array([m.at for m in params.landmarks], dtype=np.float64).reshape(-1, 2)
+    if params.layout is None or params.layout.landmarks is None:
+        return fixed
+    xy, _ = w.landmarks_of(0, trial)
+    return np.concatenate([fixed, np.asarray(xy, dtype=np.float64).reshape(-1, 2)])
+
+
+PALETTE = ("0.6", "tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink", "tab:olive")
+
+
+def draw_coloured_path(ax, pose: np.ndarray, values: np.ndarray) -> list[int]:
+    """The path ``pose`` (steps, 3) drawn in segments, each in the colour of its step's integer value
+    (``PALETTE``; value 0 grey); returns the values that occur, for a legend."""
+    from matplotlib.collections import LineCollection
+
+    n = min(len(pose), len(values))
+    if n < 2:
+        return []
+    v = np.asarray(values[:n]).ravel().astype(np.int64)
+    seg = np.stack([pose[: n - 1, :2], pose[1:n, :2]], axis=1)
+    colours = [PALETTE[int(k) % len(PALETTE)] for k in v[: n - 1]]
+    ax.add_collection(LineCollection(seg, colors=colours, linewidths=1.6))
+    return sorted({int(k) for k in v[: n - 1]})
+
+
+def value_label(labels: list[str], k: int) -> str:
+    return labels[k] if 0 <= k < len(labels) else str(k)
 
 
 def draw_arena(ax, params, obstacles: list) -> None:
@@ -99,7 +139,8 @@ def trajectories(scenario, probes: dict, f, path: Path) -> None:
     import matplotlib.pyplot as plt
 
     phase = _phase_index(scenario, f.phase)
-    prefixes = _prefixes(scenario)
+    prefixes = [(pre, cell) for pre, cell in _prefixes(scenario)
+                if all(cell.get(k) == v for k, v in f.where.items())]
     key = f.points
     trials = list(f.at)
     if not trials:
@@ -108,16 +149,28 @@ def trajectories(scenario, probes: dict, f, path: Path) -> None:
             raise ValueError(f"no recorded {key} for run {f.run} in phase {f.phase or 'the first'}")
         seen = np.unique(rows["trial"])
         trials = [int(seen[0]), int(seen[-1])]
+    if not prefixes:
+        raise ValueError(f"no sweep cell has {f.where}")
     fig, axes = plt.subplots(len(prefixes), len(trials), figsize=(3.6 * len(trials), 3.6 * len(prefixes)),
                              squeeze=False)
+    used: dict[int, str] = {}
     for i, (prefix, cell) in enumerate(prefixes):
         for j, trial in enumerate(trials):
             ax = axes[i][j]
             params, obstacles = trial_obstacles(scenario.cell(cell), f.run, phase, trial)
             draw_arena(ax, params, obstacles)
             pose = trial_poses(probes, prefix + key, f.run, phase, trial)
+            if f.landmarks:
+                xy = trial_landmarks(scenario.cell(cell), f.run, phase, trial)
+                if len(xy):
+                    ax.plot(xy[:, 0], xy[:, 1], "*", color="tab:orange", ms=6, ls="none")
             if len(pose):
-                ax.plot(pose[:, 0], pose[:, 1], color="tab:blue", lw=1.0)
+                if f.colour:
+                    values = trial_poses(probes, prefix + f.colour, f.run, phase, trial)
+                    for k in draw_coloured_path(ax, pose, values):
+                        used.setdefault(k, value_label(f.labels, k))
+                else:
+                    ax.plot(pose[:, 0], pose[:, 1], color="tab:blue", lw=1.0)
                 ax.plot(*pose[0, :2], "o", color="tab:green", ms=4)
                 ax.plot(*pose[-1, :2], "s", color="tab:red", ms=4)
                 if f.output:
@@ -126,6 +179,12 @@ def trajectories(scenario, probes: dict, f, path: Path) -> None:
                     ax.plot(pose[:n][hit[:n], 0], pose[:n][hit[:n], 1], "x", color="tab:red", ms=5)
             label = ", ".join(f"{a.split('.')[-1]}={v}" for a, v in cell.items())
             ax.set_title(f"trial {trial + 1}" + (f" — {label}" if label else ""), fontsize=8)
+    if used:
+        import matplotlib.lines as ml
+
+        handles = [ml.Line2D([], [], color=PALETTE[k % len(PALETTE)], lw=2, label=name)
+                   for k, name in sorted(used.items())]
+        fig.legend(handles=handles, loc="lower center", ncol=min(len(handles), 5), fontsize=8, frameon=False)
     fig.suptitle(f.title or f"{scenario.name}: trajectories (run {f.run})")
     _save(fig, path)
 
@@ -143,10 +202,13 @@ def _listing(trials: list[int], most: int = 12) -> str:
 
 def replay(scenario, probes: dict, out: Path, trial: int, run: int = 0, phase: str | None = None,
            cell: int | None = None, pose: str = "world.pose", fps: int = 20, every: int = 1,
-           progress=None) -> int:
+           progress=None, colour: str | None = None, labels: list[str] | None = None,
+           estimate: str | None = None) -> int:
     """Render one recorded trial as an animation (GIF by Pillow, or MP4 by ffmpeg, from the suffix of
     ``out``), headless. Returns the number of frames. ``progress(frame, frames)`` is called as each
-    frame is written."""
+    frame is written. ``colour`` (a recorded integer port, e.g. an arbiter's ``winner``) colours the path
+    by its value and names the value in the title (``labels``); ``estimate`` (a recorded (2,) point in the
+    robot's frame, e.g. a way-finder's ``goal``) is drawn where it puts that point in the arena."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -171,24 +233,55 @@ def replay(scenario, probes: dict, out: Path, trial: int, run: int = 0, phase: s
                     + f"; record it with `record: [{{port: {pose}, every: tick}}]`")
         raise ValueError(f"trial {trial + 1} of run {run} (phase {phase or 'the first'}) has no recorded {pose}; "
                          + hint)
+    extra = {}
+    for what, port in (("colour", colour), ("estimate", estimate)):
+        if port is None:
+            continue
+        values = trial_poses(probes, prefix + port, run, ph, trial)
+        if len(values) < len(poses):
+            raise ValueError(f"--{what}: {port} is not recorded for every step of trial {trial + 1} of run {run} "
+                             f"({len(values)} of {len(poses)} steps); record it with `record: [{{port: {port}, "
+                             "every: tick}]`")
+        extra[what] = values[: len(poses)][::every]
     params, obstacles = trial_obstacles(sc, run, ph, trial)
     poses = poses[::every]
     fig, ax = plt.subplots(figsize=(5, 5))
     draw_arena(ax, params, obstacles)
+    marks = trial_landmarks(sc, run, ph, trial)
+    if len(marks):
+        ax.plot(marks[:, 0], marks[:, 1], "*", color="tab:orange", ms=6, ls="none")
     path_line, = ax.plot([], [], color="tab:blue", lw=1.0)
+    from matplotlib.collections import LineCollection
+
+    coloured = LineCollection([], linewidths=1.6)
+    ax.add_collection(coloured)
+    guess, = ax.plot([], [], "x", color="tab:red", ms=9, mew=2)
     r = params.robot.radius
     body = mp.Circle((poses[0, 0], poses[0, 1]), r, fc="tab:blue", ec="k", alpha=0.8)
     ax.add_patch(body)
     nose, = ax.plot([], [], color="k", lw=1.5)
     title = ax.set_title("")
+    names = list(labels or [])
 
     def frame(k: int):
         x, y, a = poses[k]
-        path_line.set_data(poses[:k + 1, 0], poses[:k + 1, 1])
+        if "colour" in extra:
+            v = extra["colour"].ravel().astype(np.int64)
+            coloured.set_segments(np.stack([poses[:k, :2], poses[1:k + 1, :2]], axis=1))
+            coloured.set_color([PALETTE[int(c) % len(PALETTE)] for c in v[:k]])
+        else:
+            path_line.set_data(poses[:k + 1, 0], poses[:k + 1, 1])
         body.center = (x, y)
         nose.set_data([x, x + 1.5 * r * math.cos(a)], [y, y + 1.5 * r * math.sin(a)])
-        title.set_text(f"{scenario.name} — run {run}, trial {trial + 1}, step {k * every}")
-        return path_line, body, nose, title
+        if "estimate" in extra:
+            ahead, left = extra["estimate"][k]
+            c, sn = math.cos(a), math.sin(a)
+            guess.set_data([x + ahead * c - left * sn], [y + ahead * sn + left * c])
+        text = f"{scenario.name} — run {run}, trial {trial + 1}, step {k * every}"
+        if "colour" in extra:
+            text += f"\n{colour}: {value_label(names, int(extra['colour'].ravel()[k]))}"
+        title.set_text(text)
+        return path_line, coloured, guess, body, nose, title
 
     anim = animation.FuncAnimation(fig, frame, frames=len(poses), blit=False)
     out = Path(out)
@@ -206,6 +299,13 @@ class Trajectories(Figure):
     source: ClassVar[str] = "probes"
     points: str = Field(description="the recorded pose")
     output: str | None = Field(None, description="a recorded collision flag, marked on the path")
+    colour: str | None = Field(None, description="a recorded integer port (e.g. an arbiter's winner): the path "
+                               "is coloured by its value, 0 grey")
+    labels: list[str] = Field(default_factory=list, description="names of the colour port's values 0, 1, …, "
+                              "for the legend")
+    where: dict[str, Any] = Field(default_factory=dict, description="sweep param -> value: draw only these "
+                                  "cells (default: every cell, one row each)")
+    landmarks: bool = Field(False, description="mark the trial's landmarks (fixed and random) with stars")
     at: list[int] = Field(default_factory=list, description="trials, 0-based (default: the first and last "
                           "recorded)")
     run: int = Field(0, ge=0, description="which run to draw")
@@ -215,6 +315,9 @@ class Trajectories(Figure):
         ctx.needs("trajectories", self.kind)
         ctx.recorded_port(self.points, ("points",))
         ctx.recorded_port(self.output, ("output",))
+        ctx.recorded_port(self.colour, ("colour",))
+        for k in self.where:
+            ctx.axis(k)
         ctx.phase(self.phase)
 
     def draw(self, scenario, data, path: Path) -> None:

@@ -9,7 +9,9 @@ visibility graph of animat/worlds/arena/shortest_path.py (the view's ``shortest_
 agent module reads comes from here: wire it only to metrics.
 
 ``shortest`` is NaN where the goal cannot be reached (or is reached at the start); ``ratio`` is the
-trial's distance so far over ``shortest`` (so its value at the trial's end is the path ratio).
+leg's distance so far over ``shortest`` (so its value at the trial's end is the path ratio). A trial's
+*leg* is the whole trial, or, with a ``start`` input, what follows the first tick it is true: a homing
+test starts the robot on the goal, drives it out on an excursion, and measures the way back.
 """
 
 from __future__ import annotations
@@ -32,21 +34,40 @@ class PathOracleParams(Params):
 
 
 class PathOracle(Module):
-    """The shortest collision-free path length from the trial's start to the goal region (visibility graph
-    over obstacles grown by the robot's radius), and the distance driven over it."""
+    """The shortest collision-free path length from the start of a trial's leg to the goal region
+    (visibility graph over obstacles grown by the robot's radius), and the leg's path ratio, time and
+    collisions per metre.
+
+    Without a ``start`` input the leg is the whole trial. With it, the leg begins at the first tick
+    ``start`` is true (e.g. ``timer.after``, once an outbound excursion is over): the shortest path is
+    computed from the pose at that tick and distance, time and collisions count from there. With a
+    ``reached`` input (``world.goal``), ``ratio`` and ``time`` are NaN on a trial that has not reached
+    the goal, so their ``nanmean``/``nanmedian`` are over successful trials only."""
 
     Params = PathOracleParams
     inputs: ClassVar = {
         "travelled": In((), doc="metres driven this trial (world.trial_distance)"),
+        "start": In((), np.bool_, optional=True, doc="the leg starts at the first tick this is true "
+                    "(default: at the trial's start)"),
+        "reached": In((), np.bool_, optional=True, doc="the goal is reached (world.goal)"),
+        "collisions": In((), optional=True, doc="collisions this trial (world.trial_collisions)"),
     }
     outputs: ClassVar = {
-        "shortest": Out((), doc="shortest collision-free path from the start to the goal region (m); NaN: none",
-                        finite=False),
-        "ratio": Out((), doc="travelled / shortest (the trial's path ratio at its end); NaN without a path",
-                     finite=False),
+        "shortest": Out((), doc="shortest collision-free path from the leg's start to the goal region (m); "
+                        "NaN: none, or the leg has not begun", finite=False),
+        "ratio": Out((), doc="leg distance / shortest (the path ratio at the trial's end); NaN without a path "
+                     "or, with reached connected, before the goal is reached", finite=False),
+        "distance": Out((), doc="metres driven since the leg began"),
+        "time": Out((), doc="seconds since the leg began; NaN, with reached connected, before the goal is "
+                    "reached (so at the trial's end: the time to the goal of a successful trial)", finite=False),
+        "collisions_per_m": Out((), doc="collisions since the leg began per metre driven since (at least the "
+                                "arena's min_distance)"),
+        "success": Out((), doc="1.0 once the goal is reached on the leg, else 0.0 (a mean is the success rate; "
+                       "always 0.0 without a reached input)"),
     }
-    state: ClassVar = ("length",)
-    example: ClassVar = {"params": {}, "inputs": {"travelled": ()}, "world": ARENA}
+    state: ClassVar = ("length", "begun", "d0", "c0", "ticks")
+    example: ClassVar = {"params": {}, "inputs": {"travelled": (), "start": (), "reached": (), "collisions": ()},
+                         "world": ARENA}
 
     def build(self, ctx) -> None:
         view = ctx.world
@@ -56,19 +77,57 @@ class PathOracle(Module):
             raise ValueError(f"path_oracle: goal {self.params.goal} does not exist "
                              f"(the arena has {len(view.goals)} goal places)")
         self.view = view
-        self.length = np.full(ctx.batch, np.nan)
+        B = ctx.batch
+        self.length = np.full(B, np.nan)
+        self.begun = np.zeros(B, bool)
+        self.d0, self.c0 = np.zeros(B), np.zeros(B)
+        self.ticks = np.zeros(B, np.int64)
 
-    def reset(self, mask: np.ndarray) -> None:
+    def _plan(self, rows: np.ndarray) -> None:
         v, g = self.view, self.params.goal
         goal, radius = v.goals[g], float(v.goal_radius[g])
-        for b in np.flatnonzero(mask):
+        for b in rows:
             length, _ = v.shortest_path(b, v.pose[b, :2], goal, self.params.arc)
             edge = length - radius
             self.length[b] = edge if math.isfinite(length) and edge > 0.0 else np.nan
 
+    def reset(self, mask: np.ndarray) -> None:
+        self.begun[mask] = False
+        self.length[mask] = np.nan
+        self.d0[mask] = 0.0
+        self.c0[mask] = 0.0
+        self.ticks[mask] = 0
+
     def step(self, x, ctx):
         out, active = self.out, ctx.active
-        np.copyto(out["shortest"], self.length, where=active)
+        travelled = x["travelled"]
+        collisions = x.get("collisions")
+        start = x.get("start")
+        begin = active & ~self.begun if start is None else active & ~self.begun & start.astype(bool)
+        if begin.any():
+            rows = np.flatnonzero(begin)
+            self._plan(rows)
+            self.d0[rows] = travelled[rows]
+            if collisions is not None:
+                self.c0[rows] = collisions[rows]
+            self.begun |= begin
+        on = active & self.begun
+        self.ticks += on
+        dist = np.where(self.begun, travelled - self.d0, 0.0)
+        reached = x.get("reached")
+        got = self.begun if reached is None else self.begun & reached.astype(bool)
         with np.errstate(invalid="ignore", divide="ignore"):
-            np.copyto(out["ratio"], x["travelled"] / self.length, where=active)
+            ratio = dist / self.length
+        time = self.ticks * self.view.dt
+        if reached is not None:
+            ratio = np.where(got, ratio, np.nan)
+            time = np.where(got, time, np.nan)
+        hits = np.zeros_like(dist) if collisions is None else np.where(self.begun, collisions - self.c0, 0.0)
+        cpm = hits / np.maximum(dist, self.view.min_distance)
+        np.copyto(out["shortest"], self.length, where=active)
+        np.copyto(out["ratio"], ratio, where=active)
+        np.copyto(out["distance"], dist, where=active)
+        np.copyto(out["time"], time, where=active)
+        np.copyto(out["collisions_per_m"], cpm, where=active)
+        np.copyto(out["success"], (got if reached is not None else np.zeros_like(got)).astype(float), where=active)
         return out

@@ -60,7 +60,8 @@ class Landmark(_Strict):
 class Goal(_Strict):
     at: Vec2 = Field(description="centre (m)")
     radius: float = Field(0.5, gt=0.0, description="radius of the region (m)")
-    ends: bool = Field(True, description="reaching it ends the trial")
+    ends: bool = Field(True, description="reaching it ends the trial (a trial that starts in it: once the robot "
+                       "has left it and come back)")
 
 
 class Robot(_Strict):

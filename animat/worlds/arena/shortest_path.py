@@ -103,6 +103,8 @@ class FreeSpace:
             n = np.stack([d[:, 1], -d[:, 0]], axis=1)  # outward for an anticlockwise polygon
             n /= np.linalg.norm(n, axis=1, keepdims=True)
             self._edges.append((a, n))
+        self._nodes: np.ndarray | None = None
+        self._between: np.ndarray | None = None
 
     def inside_bounds(self, p: np.ndarray) -> np.ndarray:
         x0, y0, x1, y1 = self.bounds
@@ -145,6 +147,21 @@ class FreeSpace:
         pts = np.concatenate([poly for poly in self.polygons if len(poly)])
         return pts[self.free(pts)]
 
+    def _graph(self) -> tuple[np.ndarray, np.ndarray]:
+        """The nodes and the lengths of the edges between them (inf: no line of sight), computed once:
+        a query adds only its start and goal."""
+        if self._between is None:
+            nodes = self.nodes()
+            m = len(nodes)
+            i, j = np.triu_indices(m, k=1)
+            see = self.visible(nodes[i], nodes[j])
+            w = np.full((m, m), math.inf)
+            lengths = np.linalg.norm(nodes[j] - nodes[i], axis=1)
+            w[i[see], j[see]] = lengths[see]
+            w[j[see], i[see]] = lengths[see]
+            self._nodes, self._between = nodes, w
+        return self._nodes, self._between
+
     def shortest_path(self, start: Sequence[float], goal: Sequence[float]) -> tuple[float, np.ndarray]:
         """(length, the path's points from start to goal) of the shortest collision-free path, by
         Dijkstra over the visibility graph; ``(inf, start only)`` when the goal cannot be reached or
@@ -153,14 +170,18 @@ class FreeSpace:
         g = np.asarray(goal, dtype=np.float64)[:2]
         if not (self.free(s)[0] and self.free(g)[0]):
             return math.inf, s[None, :]
-        pts = np.concatenate([s[None, :], g[None, :], self.nodes()])
-        n = len(pts)
-        i, j = np.triu_indices(n, k=1)
-        see = self.visible(pts[i], pts[j])
+        nodes, between = self._graph()
+        m = len(nodes)
+        pts = np.concatenate([s[None, :], g[None, :], nodes])
+        n = m + 2
         w = np.full((n, n), math.inf)
-        lengths = np.linalg.norm(pts[j] - pts[i], axis=1)
-        w[i[see], j[see]] = lengths[see]
-        w[j[see], i[see]] = lengths[see]
+        w[2:, 2:] = between
+        ends = np.repeat(pts[:2], n, axis=0)  # start and goal to every point
+        see = self.visible(ends, np.tile(pts, (2, 1))).reshape(2, n)
+        lengths = np.linalg.norm(np.tile(pts, (2, 1)) - ends, axis=1).reshape(2, n)
+        w[:2] = np.where(see, lengths, math.inf)
+        w[:, :2] = w[:2].T
+        np.fill_diagonal(w, math.inf)
         dist = np.full(n, math.inf)
         back = np.full(n, -1)
         dist[0] = 0.0

@@ -30,6 +30,7 @@ class ArenaView:
         self.contact_bearing = _readonly(arena.out["contact_bearing"])
         self.batch = arena.batch
         self._rays = None  # animat.worlds.rays.StaticRays, on the first raycast_rows
+        self._spaces: dict = {}  # (row, arc) -> (obstacles, params, FreeSpace): one visibility graph per layout
 
     @property
     def params(self) -> ArenaParams:
@@ -42,6 +43,11 @@ class ArenaView:
     @property
     def size(self) -> tuple[float, float]:
         return tuple(self._arena.params.size)
+
+    @property
+    def min_distance(self) -> float:
+        """The least distance (m) a collisions-per-metre figure divides by (the arena's ``min_distance``)."""
+        return self._arena.params.min_distance
 
     @property
     def dt(self) -> float:
@@ -95,8 +101,12 @@ class ArenaView:
         from .shortest_path import FreeSpace
 
         p = self._arena.params
-        space = FreeSpace(self.obstacles(row), p.size, p.robot.radius, p.walls, p.wall_radius, arc)
-        return space.shortest_path(start, goal)
+        obstacles = self._arena.rows[row].obstacles
+        cached = self._spaces.get((row, arc))
+        if cached is None or cached[0] is not obstacles or cached[1] is not p:  # a new layout or new params
+            cached = (obstacles, p, FreeSpace(list(obstacles), p.size, p.robot.radius, p.walls, p.wall_radius, arc))
+            self._spaces[(row, arc)] = cached
+        return cached[2].shortest_path(start, goal)
 
     def obstacles(self, row: int) -> list:
         """The obstacle specs (fixed and random) of ``row``'s current trial."""

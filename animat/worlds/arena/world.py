@@ -56,7 +56,7 @@ class Arena(World):
     }
     events: ClassVar = ("collision", "goal")
     capabilities: ClassVar = frozenset({"view", "trajectories"})
-    state: ClassVar = ("s", "t", "trials", "progress")
+    state: ClassVar = ("s", "t", "trials", "progress", "away")
     TERMS: ClassVar = ("collision", "speed", "turn", "goal")
 
     def build(self, ctx) -> None:
@@ -102,6 +102,7 @@ class Arena(World):
         G = len(self.goal_xy)  # goal buffers (the count may change with a phase's params)
         self._gdx, self._gdy = np.zeros((self.batch, G)), np.zeros((self.batch, G))
         self._inside = np.zeros((self.batch, G), bool)
+        self.away = np.ones((self.batch, G), bool)  # the robot has been outside goal g this trial
         self._sub_dt = p.dt / p.substeps
         self._layouts = {}
 
@@ -255,6 +256,10 @@ class Arena(World):
         out["time_between"][mask] = 0.0
         out["place"][mask] = -1
         self._publish_pose(mask)
+        if len(self.goal_xy):  # a trial that starts in a goal ends there only once it has left and come back
+            inside = np.hypot(self.goal_xy[None, :, 0] - self.s[:, 0:1],
+                              self.goal_xy[None, :, 1] - self.s[:, 1:2]) <= self.goal_r[None, :]
+            np.copyto(self.away, ~inside, where=mask[:, None])
 
     def load_state_dict(self, d: dict[str, np.ndarray]) -> None:
         super().load_state_dict(d)
@@ -377,7 +382,10 @@ class Arena(World):
             np.hypot(gx, gy, out=gx)
             np.less_equal(gx, self.goal_r[None, :], out=inside)
             np.any(inside, axis=1, out=reached)
+            away = self.away
+            np.logical_or(away, ~inside, out=away, where=rows[:, None])
             inside &= self.goal_ends[None, :]
+            inside &= away
             np.any(inside, axis=1, out=ends)
         else:
             reached[:] = False

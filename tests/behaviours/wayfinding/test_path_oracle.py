@@ -47,3 +47,51 @@ def test_the_ratio_at_the_trial_end_is_the_distance_driven_over_the_shortest_pat
     out = sim.modules["oracle"].out
     travelled = sim.world.out["trial_distance"]
     np.testing.assert_allclose(out["ratio"], travelled / out["shortest"])
+
+
+LEG = textwrap.dedent("""\
+    name: leg
+    runs: 1
+    world:
+      type: arena
+      size: [10.0, 10.0]
+      robot: {radius: 0.25}
+      goals: [{at: [2.0, 5.0], radius: 0.5}]
+      start: {pose: [2.0, 5.0, 0.0]}
+    agent:
+      modules:
+        clock: {type: timer, ticks: 30}
+        out: {type: wander, cruise: 0.5, max_turn: 0.0}
+        back: {type: wander, cruise: -0.5, max_turn: 0.0}
+        drive: {type: priority, inputs: {cmd_1: out.command, active_1: clock.before, cmd_2: back.command}}
+        oracle:
+          type: path_oracle
+          inputs: {travelled: world.trial_distance, start: clock.after, reached: world.goal,
+                   collisions: world.trial_collisions}
+      commands: {drive: drive.command}
+    schedule: {trials: 1, max_steps: 200}
+    """)
+
+
+def test_a_leg_starts_when_its_input_rises_and_ends_on_the_goal_it_began_in():
+    # out 30 ticks at 0.5 m/s (1.5 m ahead of the goal's centre), then back in reverse to the goal's edge
+    sim = Simulation(load_scenario_text(LEG), np.arange(1))
+    sim.run()
+    out = sim.modules["oracle"].out
+    assert bool(sim.world.out["done"][0])  # the goal it started in ended the trial once it came back
+    assert out["shortest"][0] == pytest.approx(1.5 - 0.5, abs=1e-9)  # to the region's edge
+    assert out["success"][0] == 1.0
+    assert out["distance"][0] == pytest.approx(1.0, abs=0.05 + 1e-9)  # a tick's travel past the edge at most
+    assert out["ratio"][0] == pytest.approx(out["distance"][0] / out["shortest"][0])
+    assert out["time"][0] == pytest.approx(sim.steps[0] * 0.1 - 3.0, abs=0.11)
+    assert out["collisions_per_m"][0] == 0.0
+
+
+def test_a_leg_that_misses_the_goal_has_no_ratio_and_no_time():
+    text = LEG.replace("cruise: -0.5", "cruise: 0.5")  # drives on, away from the goal
+    sim = Simulation(load_scenario_text(text), np.arange(1))
+    sim.run()
+    out = sim.modules["oracle"].out
+    assert out["success"][0] == 0.0
+    assert np.isnan(out["ratio"][0]) and np.isnan(out["time"][0])
+    assert out["collisions_per_m"][0] > 0.0  # it drove into the wall
