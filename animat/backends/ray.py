@@ -90,9 +90,9 @@ class RayBackend:
         if self.address is None:
             from . import janitor
 
-            node = ray._private.worker._global_node
-            self._janitor = janitor.start([info.process.pid for infos in node.all_processes.values()
-                                           for info in infos if info.process is not None])
+            node = getattr(ray._private.worker, "_global_node", None)  # the processes Ray started here
+            infos = [i for group in (node.all_processes.values() if node else []) for i in group]
+            self._janitor = janitor.start([i.process.pid for i in infos if i.process is not None])
         return ray
 
     def close(self) -> None:
