@@ -42,7 +42,9 @@ class PathOracle(Module):
     ``start`` is true (e.g. ``timer.after``, once an outbound excursion is over): the shortest path is
     computed from the pose at that tick and distance, time and collisions count from there. With a
     ``reached`` input (``world.goal``), ``ratio`` and ``time`` are NaN on a trial that has not reached
-    the goal, so their ``nanmean``/``nanmedian`` are over successful trials only."""
+    the goal, so their ``nanmean``/``nanmedian`` are over successful trials only. A trial that ends before
+    its leg begins (an excursion that came back to the goal by itself) tested nothing: every output but
+    ``distance`` is NaN there."""
 
     Params = PathOracleParams
     inputs: ClassVar = {
@@ -61,9 +63,10 @@ class PathOracle(Module):
         "time": Out((), doc="seconds since the leg began; NaN, with reached connected, before the goal is "
                     "reached (so at the trial's end: the time to the goal of a successful trial)", finite=False),
         "collisions_per_m": Out((), doc="collisions since the leg began per metre driven since (at least the "
-                                "arena's min_distance)"),
-        "success": Out((), doc="1.0 once the goal is reached on the leg, else 0.0 (a mean is the success rate; "
-                       "always 0.0 without a reached input)"),
+                                "arena's min_distance); NaN before it begins", finite=False),
+        "success": Out((), doc="1.0 once the goal is reached on the leg, else 0.0, NaN before the leg begins (a "
+                       "trial that ended first is no test: nanmean is the success rate); 0.0 without a reached "
+                       "input", finite=False),
     }
     state: ClassVar = ("length", "begun", "d0", "c0", "ticks")
     example: ClassVar = {"params": {}, "inputs": {"travelled": (), "start": (), "reached": (), "collisions": ()},
@@ -123,11 +126,12 @@ class PathOracle(Module):
             ratio = np.where(got, ratio, np.nan)
             time = np.where(got, time, np.nan)
         hits = np.zeros_like(dist) if collisions is None else np.where(self.begun, collisions - self.c0, 0.0)
-        cpm = hits / np.maximum(dist, self.view.min_distance)
+        cpm = np.where(self.begun, hits / np.maximum(dist, self.view.min_distance), np.nan)
+        success = np.where(self.begun, got.astype(float), np.nan) if reached is not None else np.zeros_like(dist)
         np.copyto(out["shortest"], self.length, where=active)
         np.copyto(out["ratio"], ratio, where=active)
         np.copyto(out["distance"], dist, where=active)
         np.copyto(out["time"], time, where=active)
         np.copyto(out["collisions_per_m"], cpm, where=active)
-        np.copyto(out["success"], (got if reached is not None else np.zeros_like(got)).astype(float), where=active)
+        np.copyto(out["success"], success, where=active)
         return out

@@ -95,3 +95,15 @@ def test_a_leg_that_misses_the_goal_has_no_ratio_and_no_time():
     assert out["success"][0] == 0.0
     assert np.isnan(out["ratio"][0]) and np.isnan(out["time"][0])
     assert out["collisions_per_m"][0] > 0.0  # it drove into the wall
+
+
+def test_a_trial_that_ends_before_its_leg_begins_tested_nothing():
+    # back into the goal after 10 ticks out, before the leg's 30th tick: no success, no failure
+    text = LEG.replace("cmd_1: out.command, active_1: clock.before, cmd_2: back.command",
+                       "cmd_1: out.command, active_1: early.before, cmd_2: back.command").replace(
+        "clock: {type: timer, ticks: 30}", "clock: {type: timer, ticks: 30}\n    early: {type: timer, ticks: 10}")
+    sim = Simulation(load_scenario_text(text), np.arange(1))
+    sim.run()
+    out = sim.modules["oracle"].out
+    assert bool(sim.world.out["done"][0]) and sim.steps[0] < 30
+    assert np.isnan(out["success"][0]) and np.isnan(out["collisions_per_m"][0]) and np.isnan(out["shortest"][0])
