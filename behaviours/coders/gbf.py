@@ -60,8 +60,9 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from animat.behaviours.fuzzy.seed import RulesPath, gbf_parameters, gbf_problems, rule_base
+from animat.behaviours.learner import Learner
 from animat.dsl.schedules import Rate, Schedule
-from animat.module import In, Module, Out, Params, module
+from animat.module import In, Out, Params, module
 
 LOG2PI = np.log(2 * np.pi)
 
@@ -107,7 +108,7 @@ class GBFParams(Params):
 
 
 @module("gbf")
-class GBF(Module):
+class GBF(Learner):
     """Gaussian basis function units with adaptive centres and covariance (thesis eqs. 4.2.8–4.3.14)."""
 
     Params = GBFParams
@@ -129,6 +130,7 @@ class GBF(Module):
     }
     state: ClassVar = ("c", "A", "logit", "alive_", "elig_c", "elig_A", "elig_s", "elig_valid",
                        "stored_phi", "stored_hd", "stored_dA", "has_stored")
+    per_trial: ClassVar = ("elig_c", "elig_A", "elig_s", "elig_valid", "has_stored")
     example: ClassVar = {"params": {"units": 3, "learning": "reinforcement", "scales": True, "trace": 0.5,
                                     "spring": 0.01, "init": {"spread": 0.3, "width": 0.5}},
                          "inputs": {"x": (2,), "credit": (3,), "error": ()}}
@@ -196,16 +198,8 @@ class GBF(Module):
         self.has_stored = np.zeros(B, bool)
         self._eye = np.eye(N)
         self._diag = np.eye(N, dtype=bool)
-        self._rates = {k: getattr(p, k) for k in ("lr_centre", "lr_shape", "lr_scale")}
         self._x = None
         self._publish_params()
-
-    def reset(self, mask: np.ndarray) -> None:
-        self.elig_c[mask] = 0.0
-        self.elig_A[mask] = 0.0
-        self.elig_s[mask] = 0.0
-        self.elig_valid[mask] = False
-        self.has_stored[mask] = False
 
     # ------------------------------------------------------------------ the units
 
@@ -249,10 +243,10 @@ class GBF(Module):
 
     def _scaled(self, name: str, ctx, arr: np.ndarray) -> np.ndarray:
         """``arr`` (batch first) times the learning rate ``name``, a constant or one value per run."""
-        s: Schedule = self._rates[name]
+        s: Schedule = getattr(self.params, name)
         if s.constant:
             return s.start * arr
-        rate = np.asarray(s.now(ctx), float)
+        rate = np.asarray(self.rate(name, ctx), float)
         return rate.reshape((-1,) + (1,) * (arr.ndim - 1)) * arr
 
     # ------------------------------------------------------------------ learning

@@ -52,8 +52,9 @@ from typing import ClassVar, Literal
 import numpy as np
 from pydantic import Field
 
-from animat.dsl.schedules import Rate, Schedule
-from animat.module import In, Module, Out, Params, module
+from animat.behaviours.learner import Learner
+from animat.dsl.schedules import Rate
+from animat.module import In, Out, Params, module
 
 
 class MLPParams(Params):
@@ -66,7 +67,7 @@ class MLPParams(Params):
 
 
 @module("mlp")
-class MLP(Module):
+class MLP(Learner):
     """One hidden layer h = σ(Wx + b), trained by the consumer's credit and error (backprop through one layer)."""
 
     Params = MLPParams
@@ -83,6 +84,7 @@ class MLP(Module):
         "bias": Out(("units",), doc="hidden biases b"),
     }
     state: ClassVar = ("W", "b", "elig_W", "elig_b", "elig_valid", "stored_x", "stored_dh", "has_stored")
+    per_trial: ClassVar = ("elig_W", "elig_b", "elig_valid", "has_stored")
     example: ClassVar = {"params": {"units": 3, "lr": 0.5, "trace": 0.5, "init_scale": 1.0},
                          "inputs": {"x": (2,), "credit": (4,), "error": ()}}
 
@@ -110,15 +112,8 @@ class MLP(Module):
         self.has_stored = np.zeros(B, bool)
         if p.bias_feature:
             self.out["phi"][:, H] = 1.0
-        self._lr: Schedule = p.lr
         self._x = None
         self._a = np.zeros((B, H))
-
-    def reset(self, mask: np.ndarray) -> None:
-        self.elig_W[mask] = 0.0
-        self.elig_b[mask] = 0.0
-        self.elig_valid[mask] = False
-        self.has_stored[mask] = False
 
     # ------------------------------------------------------------------ the layer
 
@@ -136,7 +131,7 @@ class MLP(Module):
 
     def _apply(self, e: np.ndarray, ctx) -> None:
         """θ ← θ + α e ē (e is zero in the rows that must not move)."""
-        lr = self._lr.now(ctx)
+        lr = self.rate("lr", ctx)
         k = lr * e
         self.W += k[:, None, None] * self.elig_W
         self.b += k[:, None] * self.elig_b

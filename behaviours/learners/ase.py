@@ -73,9 +73,10 @@ from typing import ClassVar, Literal
 import numpy as np
 from pydantic import Field
 
-from animat.behaviours.fuzzy.seed import RuleInit, consequent_problems, consequent_weights
-from animat.dsl.schedules import Rate, Schedule
-from animat.module import In, Module, Out, Params, module
+from animat.behaviours.fuzzy.seed import RuleInit
+from animat.behaviours.learner import Learner, seed_field
+from animat.dsl.schedules import Rate
+from animat.module import In, Out, Params, module
 
 
 class ASEParams(Params):
@@ -89,12 +90,11 @@ class ASEParams(Params):
         "learn_then_act", description="learn_then_act: the action uses the weights that already hold the "
         "error of this tick (pole.c); act_then_learn: the 1983 equations as printed")
     initial: float = Field(0.0, description="initial weight of every feature")
-    init: RuleInit = Field(default_factory=RuleInit, description="start the weights from a fuzzy rule file's "
-                           "consequents, {rules: FILE, output: NAME} (docs/fuzzy-rules.md); replaces initial")
+    init: RuleInit = seed_field("initial")
 
 
 @module("ase")
-class ASE(Module):
+class ASE(Learner):
     """Barto, Sutton & Anderson's (1983) associative search element: thresholded w·x plus noise, eligibility traces."""
 
     Params = ASEParams
@@ -116,28 +116,21 @@ class ASE(Module):
     def build(self, ctx) -> None:
         B, n = ctx.batch, ctx.dims["n"]
         self.w = self.out["weights"]  # the output port is the weight array itself
-        self.w[:] = self.params.initial
-        if self.params.init.rules is not None:  # w·x starts as the rules' Sugeno output (thesis 4.3)
-            self.w[:] = consequent_weights(self.params.init)[0]
+        self.seed_weights(self.w, self.params.initial)  # or w·x = the rules' Sugeno output (thesis 4.3)
         self.trace = np.zeros((B, n))
         self.has_prev = np.zeros(B, bool)
-        self._lr: Schedule = self.params.lr
         self._s, self._c = np.zeros(B), np.zeros(B)
 
     def check(self, dims):
         p = self.params
-        out = consequent_problems(p.init, dims["n"])
+        out = super().check(dims)
         if p.variant == "logistic" and "noise" in p.model_fields_set:
             out.append("noise: not used by variant: logistic (its noise is the logistic draw)")
         return out
 
-    def reset(self, mask: np.ndarray) -> None:
-        self.trace[mask] = 0.0
-        self.has_prev[mask] = False
-
     def _learn(self, error: np.ndarray, ctx) -> None:
         """w ← w + α r̂ e on the active rows that have acted in this trial (eq. 2)."""
-        lr = self._lr.now(ctx)
+        lr = self.rate("lr", ctx)
         self.w += ((lr * error) * (ctx.active & self.has_prev))[:, None] * self.trace
 
     def step(self, x, ctx):

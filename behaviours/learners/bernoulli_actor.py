@@ -24,22 +24,21 @@ from typing import ClassVar
 import numpy as np
 from pydantic import Field
 
-from animat.behaviours.fuzzy.seed import RuleInit, consequent_problems, consequent_weights
-from animat.dsl.schedules import Rate, Schedule
-from animat.module import In, Module, Out, Params, module
+from animat.behaviours.fuzzy.seed import RuleInit
+from animat.behaviours.learner import Learner, seed_field
+from animat.dsl.schedules import Rate
+from animat.module import In, Out, Params, module
 
 
 class BernoulliActorParams(Params):
     lr: Rate = Field(0.1, description="learning rate α (may be a schedule)")
     trace: float = Field(0.0, ge=0.0, le=1.0, description="eligibility trace decay λ")
     initial: float = Field(0.0, description="initial weight of every feature")
-    init: RuleInit = Field(default_factory=RuleInit, description="start the weights from a fuzzy rule file's "
-                           "consequents, {rules: FILE, output: NAME} (docs/fuzzy-rules.md), logits of "
-                           "P(y = 1); replaces initial")
+    init: RuleInit = seed_field("initial", note=", logits of P(y = 1)")
 
 
 @module("bernoulli_actor")
-class BernoulliActor(Module):
+class BernoulliActor(Learner):
     """Stochastic binary output p = σ(w·φ), REINFORCE, and the credit ∂ln π/∂φ for its coder."""
 
     Params = BernoulliActorParams
@@ -59,24 +58,14 @@ class BernoulliActor(Module):
     def build(self, ctx) -> None:
         B, n = ctx.batch, ctx.dims["n"]
         self.w = self.out["weights"]
-        self.w[:] = self.params.initial
-        if self.params.init.rules is not None:  # s = w·φ starts as the rules' Sugeno output (thesis 4.3)
-            self.w[:] = consequent_weights(self.params.init)[0]
+        self.seed_weights(self.w, self.params.initial)  # or s = w·φ = the rules' Sugeno output (thesis 4.3)
         self.trace = np.zeros((B, n))
         self.has_prev = np.zeros(B, bool)
-        self._lr: Schedule = self.params.lr
-
-    def check(self, dims):
-        return consequent_problems(self.params.init, dims["n"])
-
-    def reset(self, mask: np.ndarray) -> None:
-        self.trace[mask] = 0.0
-        self.has_prev[mask] = False
 
     def step(self, x, ctx):
         phi, out, active = x["features"], self.out, ctx.active
         if ctx.learn:
-            lr = self._lr.now(ctx)
+            lr = self.rate("lr", ctx)
             self.w += ((lr * x["error"]) * (active & self.has_prev))[:, None] * self.trace
         p = 1.0 / (1.0 + np.exp(-np.einsum("bi,bi->b", self.w, phi)))
         if ctx.deterministic:

@@ -67,9 +67,10 @@ from typing import ClassVar
 import numpy as np
 from pydantic import Field, model_validator
 
-from animat.behaviours.fuzzy.seed import RuleInit, consequent_problems, consequent_weights
-from animat.dsl.schedules import Rate, Schedule
-from animat.module import In, Module, Out, Params, StepContext, module
+from animat.behaviours.fuzzy.seed import RuleInit
+from animat.behaviours.learner import Learner, seed_field
+from animat.dsl.schedules import Rate
+from animat.module import In, Out, Params, StepContext, module
 
 
 class GaussianSigmaParams(Params):
@@ -94,13 +95,11 @@ class GaussianActorParams(Params):
     initial_mean: float = Field(0.0, description="initial weight of every feature in the mean")
     trace: float = Field(0.0, ge=0.0, le=1.0, description="eligibility trace decay λ")
     bias: float = Field(0.0, ge=0.0, description="Williams' permanent negative bias b: the error used is e − b")
-    init: RuleInit = Field(default_factory=RuleInit, description="start the mean weights W from a fuzzy rule file's "
-                           "consequents, {rules: FILE, output: [one NAME per action]} (docs/fuzzy-rules.md); "
-                           "replaces initial_mean")
+    init: RuleInit = seed_field("initial_mean", weights="the mean weights W", output="[one NAME per action]")
 
 
 @module("gaussian_actor")
-class GaussianActor(Module):
+class GaussianActor(Learner):
     """Williams' Gaussian unit: REINFORCE on a learned mean and standard deviation (thesis 3.2)."""
 
     Params = GaussianActorParams
@@ -115,6 +114,7 @@ class GaussianActor(Module):
         "credit": Out(("n",), doc="∂ln π(y)/∂φ through the mean: Σ_a W[a,:] (y_a − μ_a)/σ_a²"),
     }
     state: ClassVar = ("w", "s", "trace_mu", "trace_sigma", "has_prev")
+    per_trial: ClassVar = ("trace_mu", "trace_sigma", "has_prev")
     example: ClassVar = {"params": {"actions": 2, "lr_mean": 0.1, "lr_sigma": 0.05, "trace": 0.5, "bias": 0.01,
                                     "sigma": {"init": 0.5, "min": 0.1, "max": 2.0}},
                          "inputs": {"features": (3,), "error": ()}}
@@ -122,21 +122,19 @@ class GaussianActor(Module):
     def dims(self, in_shapes):
         return {"actions": self.params.actions}
 
-    def check(self, dims):
-        return consequent_problems(self.params.init, dims["n"], self.params.actions)
+    @property
+    def seed_rows(self) -> int:
+        return self.params.actions  # one rule output per action dimension
 
     def build(self, ctx) -> None:
         B, n, A = ctx.batch, ctx.dims["n"], self.params.actions
         p = self.params
-        self.w = np.full((B, A, n), p.initial_mean)  # mean weights W
-        if p.init.rules is not None:  # μ = Wφ starts as the rules' Sugeno output (thesis 4.3)
-            self.w[:] = consequent_weights(p.init, A)
+        self.w = np.empty((B, A, n))  # mean weights W
+        self.seed_weights(self.w, p.initial_mean)  # or μ = Wφ = the rules' Sugeno output (thesis 4.3)
         self.s = np.full((B, A, n), p.sigma.init)  # standard-deviation weights S
         self.trace_mu = np.zeros((B, A, n))  # ē_μ
         self.trace_sigma = np.zeros((B, A, n))  # ē_σ
         self.has_prev = np.zeros(B, bool)
-        self._lr_mu: Schedule = p.lr_mean
-        self._lr_sigma: Schedule = p.lr_sigma
         # scratch buffers, so that a tick allocates little
         self._mu, self._sig, self._y = np.zeros((B, A)), np.zeros((B, A)), np.zeros((B, A))
         self._d, self._g = np.zeros((B, A)), np.zeros((B, A))
@@ -144,15 +142,6 @@ class GaussianActor(Module):
         self._dw = np.zeros((B, A, n))
         self._err = np.zeros(B)
         self._live = np.zeros(B, bool)
-
-    def reset(self, mask: np.ndarray) -> None:
-        self.trace_mu[mask] = 0.0
-        self.trace_sigma[mask] = 0.0
-        self.has_prev[mask] = False
-
-    @staticmethod
-    def _rate(schedule: Schedule, ctx: StepContext) -> float | np.ndarray:
-        return schedule.now(ctx)
 
     def _learn(self, e: np.ndarray, ctx: StepContext) -> None:
         """W += α_μ (e − b) ē_μ,  S += α_σ (e − b) ē_σ, in the active rows that acted last tick."""
@@ -162,10 +151,10 @@ class GaussianActor(Module):
             return
         err = np.subtract(e, p.bias, out=self._err)  # e − b
         err *= live  # rows that are inactive or start a trial learn nothing
-        np.multiply(self.trace_mu, (self._rate(self._lr_mu, ctx) * err)[:, None, None], out=self._dw)
+        np.multiply(self.trace_mu, (self.rate("lr_mean", ctx) * err)[:, None, None], out=self._dw)
         self.w += self._dw
         if p.sigma.learn:
-            np.multiply(self.trace_sigma, (self._rate(self._lr_sigma, ctx) * err)[:, None, None], out=self._dw)
+            np.multiply(self.trace_sigma, (self.rate("lr_sigma", ctx) * err)[:, None, None], out=self._dw)
             self.s += self._dw
             if live.all():  # a plain clip: where= costs several times more
                 np.clip(self.s, p.sigma.min, p.sigma.max, out=self.s)

@@ -25,8 +25,9 @@ from typing import ClassVar
 import numpy as np
 from pydantic import Field
 
-from animat.dsl.schedules import Rate, Schedule
-from animat.module import In, Module, Out, Params, module
+from animat.behaviours.learner import Learner
+from animat.dsl.schedules import Rate
+from animat.module import In, Out, Params, module
 
 
 class PreferenceActorParams(Params):
@@ -39,7 +40,7 @@ class PreferenceActorParams(Params):
 
 
 @module("preference_actor")
-class PreferenceActor(Module):
+class PreferenceActor(Learner):
     """Choose the action with the largest preference plus gaussian noise (thesis eq. 3.1)."""
 
     Params = PreferenceActorParams
@@ -63,23 +64,18 @@ class PreferenceActor(Module):
     def build(self, ctx) -> None:
         B, p = ctx.batch, self.params
         self.w = self.out["preferences"]
-        self.w[:] = p.initial
+        self.seed_weights(self.w, p.initial)
         self.trace = np.zeros((B, p.contexts, p.actions))
         self.has_prev = np.zeros(B, bool)
         self._rows = np.arange(B)
-        self._lr: Schedule = p.lr
         self._eye = np.eye(p.actions)
-
-    def reset(self, mask: np.ndarray) -> None:
-        self.trace[mask] = 0.0
-        self.has_prev[mask] = False
 
     def step(self, x, ctx):
         p, out, active = self.params, self.out, ctx.active
         ctxt = np.clip(x["context"], 0, p.contexts - 1)
         if ctx.learn:
             live = active & self.has_prev
-            lr = self._lr.now(ctx)
+            lr = self.rate("lr", ctx)
             step = lr * x["error"] * live
             self.w += step[:, None, None] * self.trace
         # choose: largest preference + noise (or greedy with a random tie-break)

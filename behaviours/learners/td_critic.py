@@ -35,9 +35,10 @@ from typing import ClassVar, Literal
 import numpy as np
 from pydantic import Field
 
-from animat.behaviours.fuzzy.seed import RuleInit, consequent_problems, consequent_weights
-from animat.dsl.schedules import Rate, Schedule
-from animat.module import In, Module, Out, Params, module
+from animat.behaviours.fuzzy.seed import RuleInit
+from animat.behaviours.learner import Learner, seed_field
+from animat.dsl.schedules import Rate
+from animat.module import In, Out, Params, module
 
 
 class TDCriticParams(Params):
@@ -54,12 +55,11 @@ class TDCriticParams(Params):
         "accumulating", description="accumulating: ē = φ + γλ ē (Sutton 1988); exponential: ē = λ ē + (1 − λ) φ, "
         "the ACE of Barto, Sutton & Anderson 1983")
     set_size: int = Field(10, ge=1, description="trials per set when update: set")
-    init: RuleInit = Field(default_factory=RuleInit, description="start the weights from a fuzzy rule file's "
-                           "consequents, {rules: FILE, output: NAME} (docs/fuzzy-rules.md); replaces initial_value")
+    init: RuleInit = seed_field("initial_value")
 
 
 @module("td_critic")
-class TDCritic(Module):
+class TDCritic(Learner):
     """Linear TD(λ) prediction with accumulating traces (thesis eqs. 2.3.8, 2.3.10, 2.3.11)."""
 
     Params = TDCriticParams
@@ -82,11 +82,7 @@ class TDCritic(Module):
         B, n = ctx.batch, ctx.dims["n"]
         p = self.params
         self.w = self.out["weights"]  # the output port is the weight array itself
-        self.w[:] = p.initial_value
-        for i, v in p.initial_values.items():
-            self.w[:, i] = v
-        if p.init.rules is not None:  # V(x) starts as the rules' Sugeno output (thesis 4.3)
-            self.w[:] = consequent_weights(p.init)[0]
+        self.seed_weights(self.w, p.initial_value, p.initial_values)  # or V(x) = the rules' Sugeno output
         self.trace = np.zeros((B, n))
         self.pending = np.zeros((B, n))
         self.prev_value = np.zeros(B)
@@ -95,7 +91,6 @@ class TDCritic(Module):
         self.out["update_size"][:] = np.inf  # nothing applied yet: no stop criterion may fire
         self._decay = p.gamma * p.lam if p.trace_kind == "accumulating" else p.lam
         self._gain = 1.0 if p.trace_kind == "accumulating" else 1.0 - p.lam
-        self._lr: Schedule = p.lr
         # scratch buffers, so that a tick allocates (almost) nothing
         self._dw = np.zeros((B, n))
         self._v, self._delta = np.zeros(B), np.zeros(B)
@@ -104,11 +99,7 @@ class TDCritic(Module):
     def check(self, dims):
         n = dims["n"]
         return [f"initial_values: feature {i} is outside 0..{n - 1}" for i in self.params.initial_values
-                if not 0 <= i < n] + consequent_problems(self.params.init, n)
-
-    def reset(self, mask: np.ndarray) -> None:
-        self.trace[mask] = 0.0
-        self.has_prev[mask] = False
+                if not 0 <= i < n] + super().check(dims)
 
     def _predict(self, phi: np.ndarray, done: np.ndarray | None) -> np.ndarray:
         """V = v·φ (or the fixed baseline), and 0 at a terminal state."""
@@ -135,7 +126,7 @@ class TDCritic(Module):
         else:
             np.copyto(out["td_error"], delta, where=active)
         if ctx.learn and p.baseline is None:
-            lr = self._lr.now(ctx)
+            lr = self.rate("lr", ctx)
             np.multiply(self.trace, (lr * delta)[:, None], out=self._dw)  # Δv = α e_TD ē(t)   (eq. 2.3.11)
             if p.update == "step":
                 self.w += self._dw
