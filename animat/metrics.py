@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -19,19 +21,81 @@ from .dsl.columns import default_summary, metric_columns
 from .dsl.schema import RULE, ExpectSpec
 
 BASE_COLUMNS = ("run", "phase", "trial", "trial_steps", "trial_return", "truncated")
+_INT_COLUMNS = ("run", "phase", "trial")  # the rest are float64
+
+
+@dataclass(frozen=True)
+class TrialEnd:
+    """The trials that ended at one tick, one entry per row: what the scheduler hands the recorder.
+
+    ``rows`` are batch rows (ascending); every other array is over those rows. A trial ends when
+    the world's ``done`` is set (then ``truncated`` is False), or at ``max_steps`` transitions or the
+    world's own ``truncated`` (then True)."""
+
+    rows: np.ndarray  # (k,) batch rows whose trial ended
+    run: np.ndarray  # (k,) their global run indices
+    phase: int  # index of the phase in the schedule
+    trial: np.ndarray  # (k,) the trial's index within the phase, from 0
+    steps: np.ndarray  # (k,) transitions in the trial
+    ret: np.ndarray  # (k,) its return, the sum of the rewards of those transitions
+    truncated: np.ndarray  # (k,) bool: cut short, not ended by done
+    events: dict[str, np.ndarray]  # world event -> (k,) times it fired in the trial
+
+
+class TrialColumns:
+    """Per-trial rows in preallocated columns (int64 for ``run``, ``phase``, ``trial``, float64 for the
+    rest): :meth:`reserve` claims the next rows, the caller writes them in place, column by column;
+    capacity doubles when full."""
+
+    def __init__(self, columns: list[str], capacity: int = 1024):
+        self.names = list(columns)
+        self.n = 0  # rows written
+        self.last = slice(0, 0)  # the rows claimed by the last reserve
+        self.cols = {c: np.zeros(capacity, np.int64 if c in _INT_COLUMNS else np.float64) for c in self.names}
+        self._capacity = capacity
+
+    def reserve(self, k: int) -> slice:
+        """The next ``k`` rows (grown into when full), as a slice of every column."""
+        n = self.n
+        if n + k > self._capacity:
+            self._capacity = max(2 * self._capacity, n + k)
+            for c, col in self.cols.items():
+                new = np.zeros(self._capacity, col.dtype)
+                new[:n] = col[:n]
+                self.cols[c] = new
+        self.n = n + k
+        self.last = slice(n, n + k)
+        return self.last
+
+    def table(self) -> dict[str, np.ndarray]:
+        """Every row so far, in the order written (float64 zero-length columns when there is none)."""
+        if not self.n:
+            return {c: np.zeros(0) for c in self.names}
+        return {c: col[:self.n] for c, col in self.cols.items()}
+
+    def load(self, table: dict[str, np.ndarray]) -> None:
+        """Replace the rows by ``table`` (a checkpoint's columns)."""
+        self.n = 0
+        rows = self.reserve(len(table[self.names[0]]))
+        for c, col in self.cols.items():
+            col[rows] = table[c]
 
 
 class Recorder:
-    """Collects per-trial rows (and probes) for one :class:`~animat.scheduler.Simulation`."""
+    """Collects per-trial rows (and probes) for one :class:`~animat.scheduler.Simulation`.
 
-    def __init__(self, scenario, sim):
-        self.sim = sim
+    It reads the trial-end records (:class:`TrialEnd`) the scheduler hands it, and the ports that
+    metrics and records name through ``ports`` (``"module.port"`` -> the ``(B, ...)`` output array)."""
+
+    def __init__(self, scenario, runs: np.ndarray, ports: Callable[[str], np.ndarray]):
+        self.runs = runs
+        self._port = ports
         spec = scenario.spec
         self.events = list(scenario.world_cls.events)
         self.custom = [c for c in metric_columns(spec, scenario.graph.shapes, tuple(self.events))
                        if c.spec.port or c.spec.rms]
         self.columns = list(BASE_COLUMNS) + self.events + [c.name for c in self.custom]
-        self.rows: dict[str, list[np.ndarray]] = {c: [] for c in self.columns}
+        self.trials = TrialColumns(self.columns)
         self.trial_records = [r for r in spec.record if r.every == "trial"]
         self.tick_records = [r for r in spec.record if r.every != "trial"]
         self.probes: dict[str, dict[str, list]] = {
@@ -40,81 +104,76 @@ class Recorder:
         self._keep = {r.port: self._filter(r, phases) for r in spec.record if r.runs or r.trials or r.phase}
 
     def _filter(self, r, phases: list[str]):
-        """Which rows a filtered record keeps now: its runs, trials of a phase, phase."""
-        sim = self.sim
-        runs = np.isin(sim.runs, r.runs) if r.runs is not None else np.ones(sim.B, bool)
+        """Which of some rows a filtered record keeps: its runs, trials of a phase, phase."""
+        runs = np.isin(self.runs, r.runs) if r.runs is not None else None
         trials = np.asarray(r.trials) if r.trials is not None else None
         phase = phases.index(r.phase) if r.phase else None
 
-        def keep() -> np.ndarray:
-            m = runs
-            if phase is not None and sim.phase != phase:
-                return np.zeros(sim.B, bool)
+        def keep(rows: np.ndarray, now: int, trial: np.ndarray) -> np.ndarray:
+            if phase is not None and now != phase:
+                return np.zeros(len(rows), bool)
+            m = runs[rows] if runs is not None else np.ones(len(rows), bool)
             if trials is not None:
-                m = m & np.isin(sim.trial_in_phase, trials)
+                m = m & np.isin(trial, trials)
             return m
 
         return keep
 
-    def _port(self, text: str) -> np.ndarray:
-        return self.sim.port_array_scalar(text)
-
-    def on_trial_end(self, idx: np.ndarray, phase: int) -> dict[str, np.ndarray]:
-        """Record the rows ``idx`` whose trial just ended; returns each column over those rows."""
-        sim = self.sim
-        values: dict[str, np.ndarray] = {
-            "trial_steps": sim.steps[idx].astype(float),
-            "trial_return": sim.ret[idx],
-            "truncated": sim.truncated[idx].astype(float),
-        }
+    def on_trial_end(self, end: TrialEnd) -> None:
+        """Write the rows of ``end`` into the next rows of the columns (then read by :meth:`last`)."""
+        rows, k, cols = end.rows, len(end.rows), self.trials.cols
+        new = self.trials.reserve(k)
+        cols["run"][new] = end.run
+        cols["phase"][new] = end.phase
+        cols["trial"][new] = end.trial
+        cols["trial_steps"][new] = end.steps
+        cols["trial_return"][new] = end.ret
+        cols["truncated"][new] = end.truncated
         for e in self.events:
-            values[e] = sim.events[e][idx].astype(float)
+            cols[e][new] = end.events[e]
         for c in self.custom:
             m = c.spec
             if m.port:
-                v = self._port(m.port)[idx]
-                values[c.name] = (v if c.index is None else v[:, c.index]).astype(float)
+                v = self._port(m.port)[rows]
+                cols[c.name][new] = v if c.index is None else v[:, c.index]
             else:
-                a, b = (self._port(p)[idx] for p in m.rms)
-                diff = (a - b).reshape(len(idx), -1)
-                values[c.name] = np.sqrt((diff * diff).sum(axis=1) / diff.shape[1])
-        rows = self.rows
-        rows["run"].append(sim.runs[idx])
-        rows["phase"].append(np.full(len(idx), phase))
-        rows["trial"].append(sim.trial_in_phase[idx])
-        for c in self.columns[3:]:
-            rows[c].append(values[c])
-        if self.trial_records:
-            mask = np.zeros(sim.B, bool)
-            mask[idx] = True
-            for r in self.trial_records:
-                self._probe(r.port, mask)
-        return values
+                a, b = (self._port(p)[rows] for p in m.rms)
+                diff = (a - b).reshape(k, -1)
+                cols[c.name][new] = np.sqrt((diff * diff).sum(axis=1) / diff.shape[1])
+        for r in self.trial_records:
+            self._probe(r.port, rows, end.phase, end.trial, end.steps)
 
-    def on_tick(self, tick: int) -> None:
-        """Sample by each row's own step in its trial, so that batching cannot change what is kept."""
-        active = self.sim.ctx.active
+    def last(self, column: str) -> np.ndarray:
+        """``column`` over the rows of the last :class:`TrialEnd` (what stop criteria judge)."""
+        return self.trials.cols[column][self.trials.last]
+
+    def on_tick(self, phase: int, active: np.ndarray, trial: np.ndarray, steps: np.ndarray) -> None:
+        """Sample the active rows (``trial``, ``steps``: every row's trial in the phase and step in it) by
+        each row's own step in its trial, so that batching cannot change what is kept."""
         for r in self.tick_records:
-            mask = active if r.every == "tick" else active & (self.sim.steps % r.every == 0)
-            if mask.any():
-                self._probe(r.port, mask)
+            mask = active if r.every == "tick" else active & (steps % r.every == 0)
+            rows = mask.nonzero()[0]
+            if len(rows):
+                self._probe(r.port, rows, phase, trial[rows], steps[rows])
 
-    def _probe(self, port: str, mask: np.ndarray) -> None:
+    def _probe(self, port: str, rows: np.ndarray, phase: int, trial: np.ndarray, steps: np.ndarray) -> None:
+        """Keep ``port``'s values at ``rows`` (``trial``, ``steps``: over those rows)."""
         keep = self._keep.get(port)
         if keep is not None:
-            mask = mask & keep()
-            if not mask.any():
+            ok = keep(rows, phase, trial)
+            if not ok.any():
                 return
+            rows, trial, steps = rows[ok], trial[ok], steps[ok]
         p = self.probes[port]
-        p["run"].append(self.sim.runs[mask])
-        p["phase"].append(np.full(int(mask.sum()), self.sim.phase))
-        p["trial"].append(self.sim.trial_in_phase[mask].copy())
-        p["step"].append(self.sim.steps[mask].copy())
-        p["value"].append(np.array(self._port(port)[mask], copy=True))
+        p["run"].append(self.runs[rows])
+        p["phase"].append(np.full(len(rows), phase))
+        p["trial"].append(np.array(trial, copy=True))
+        p["step"].append(np.array(steps, copy=True))
+        p["value"].append(np.array(self._port(port)[rows], copy=True))
 
     def table(self) -> dict[str, np.ndarray]:
         """All rows so far, sorted by (run, phase, trial) so batching cannot change the order."""
-        cols = {c: (np.concatenate(v) if v else np.zeros(0)) for c, v in self.rows.items()}
+        cols = self.trials.table()
         order = np.lexsort((cols["trial"], cols["phase"], cols["run"]))
         return {c: v[order] for c, v in cols.items()}
 
@@ -135,8 +194,7 @@ class Recorder:
         return out
 
     def load_state_dict(self, d: dict[str, np.ndarray]) -> None:
-        for c in self.columns:
-            self.rows[c] = [d[f"col/{c}"]]
+        self.trials.load({c: d[f"col/{c}"] for c in self.columns})
         for port, p in self.probes.items():
             for k in p:
                 key = f"probe/{port}/{k}"

@@ -35,7 +35,7 @@ import numpy as np
 
 from .dsl.schema import PhaseSpec
 from .graph import Ref, parse_ref
-from .metrics import Recorder
+from .metrics import Recorder, TrialEnd
 from .module import BuildContext, StepContext
 from .preload import apply as apply_loaded
 from .preload import states
@@ -122,7 +122,7 @@ class Simulation:
         for ph in self.phases:  # a phase's prev() command gets its buffer now: the checkpoint layout is fixed
             for ref in ph.commands.values():
                 self.port_array(ref)
-        self.recorder = Recorder(scenario, self)
+        self.recorder = Recorder(scenario, self.runs, self.port_array_scalar)
         self._stop_source = {c.name: c.source for c in scenario.metric_columns()}
         self.phase = 0
         self.in_phase = False
@@ -189,11 +189,13 @@ class Simulation:
             c.learn = ph.learn and name not in self._frozen and name not in ph.frozen
             c.deterministic = ph.deterministic
 
-    def _reset_rows(self, mask: np.ndarray) -> None:
+    def _reset_rows(self, mask: np.ndarray, idx: np.ndarray | None = None) -> None:
+        """Start a trial in the rows of ``mask`` (``idx``: the same rows as indices, when known)."""
         self.world.reset(mask)
         for reset in self._resets:
             reset(mask)
-        idx = np.flatnonzero(mask)
+        if idx is None:
+            idx = mask.nonzero()[0]
         for buf in self.prev.values():
             buf[idx] = 0
         self.steps[idx] = 0
@@ -220,7 +222,7 @@ class Simulation:
             for dst, src in prev_pairs:
                 np.copyto(dst, src)
             if tick_records:
-                self.recorder.on_tick(self.ticks)
+                self.recorder.on_tick(self.phase, active, self.trial_in_phase, steps)
             np.greater_equal(steps, max_steps, out=ended)
             ended |= done
             if cut is not None:
@@ -276,33 +278,40 @@ class Simulation:
 
     def _end_trials(self, ended: np.ndarray, ph: Phase) -> None:
         ctx = self.ctx
-        idx = np.flatnonzero(ended)
-        self.truncated[idx] = ~self.world.out["done"][idx]
+        idx = ended.nonzero()[0]
+        truncated = ~self.world.out["done"][idx]
+        self.truncated[idx] = truncated
         for end_trial, hook_ctx in self._end_trial_hooks:
             end_trial(ended, hook_ctx)
-        values = self.recorder.on_trial_end(idx, self.phase)
-        self.trial_in_phase[idx] += 1
+        trial = self.trial_in_phase[idx]
+        self.recorder.on_trial_end(TrialEnd(
+            idx, self.runs[idx], self.phase, trial, self.steps[idx], self.ret[idx], truncated,
+            {e: c[idx] for e, c in self.events.items()}))
+        done_in_phase = trial + 1  # trials each ended row has now run in this phase
+        self.trial_in_phase[idx] = done_in_phase
         ctx.trial[idx] += 1
-        finished = self.trial_in_phase[idx] >= ph.trials
+        finished = done_in_phase >= ph.trials
         for i, stop in enumerate(ph.stops):
             if stop.metric == "trials":
-                v = self.trial_in_phase[idx]
+                v = done_in_phase
             elif stop.metric:
-                v = values[self._stop_source[stop.metric]]
+                v = self.recorder.last(self._stop_source[stop.metric])
             else:
                 v = self.port_array_scalar(stop.port)[idx]
             cond = v < stop.below if stop.below is not None else v > stop.above
             streak = self.streaks[i]
-            streak[idx] = np.where(cond, streak[idx] + 1, 0)
-            finished |= streak[idx] >= stop.for_trials
+            run_of = np.where(cond, streak[idx] + 1, 0)  # successive trials meeting the criterion
+            streak[idx] = run_of
+            finished |= run_of >= stop.for_trials
         if self.progress is not None:  # trials skipped by a stop criterion count as done
-            skipped = int((ph.trials - self.trial_in_phase[idx])[finished].sum())
+            skipped = int((ph.trials - done_in_phase)[finished].sum())
             self.progress(len(idx) + skipped, 0)
         ctx.active[idx[finished]] = False
         if not finished.all():
+            rows = idx[~finished]
             cont = np.zeros(self.B, bool)
-            cont[idx[~finished]] = True
-            self._reset_rows(cont)
+            cont[rows] = True
+            self._reset_rows(cont, rows)
 
     def port_array_scalar(self, text: str) -> np.ndarray:
         mod, _, port = text.partition(".")
