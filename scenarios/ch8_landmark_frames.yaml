@@ -58,6 +58,13 @@ metrics:
   - {name: longest_chain, port: frames.chain, summary: max, phase: query}
   - {name: units, port: frames.units, summary: last, phase: query}
   - {name: landmark_units, port: frames.landmark_units, summary: last, phase: query}
+record:                                  # the queries of run 0, for the figures
+  - {port: world.pose, phase: query, runs: [0]}
+  - {port: world.goal_ego, phase: query, runs: [0]}
+  - {port: frames.goal, phase: query, runs: [0]}
+  - {port: frames.located, phase: query, runs: [0]}
+  - {port: eyes.ids, phase: query, runs: [0], trials: [26]}
+  - {port: eyes.xy, phase: query, runs: [0], trials: [26]}
 expect:
   # measured on seed 1993 (10 runs × 200 viewpoints): noise 0: largest error 1.2e-13 m over chains of
   # 1–12 β-units; mean error 0, 0.18, 0.89, 2.08 m at 0, 1, 5, 10 %; at 5 %: median 0.53 m (the layouts'
@@ -75,3 +82,8 @@ figures:
      title: "Goal-location error against chain length, by distance noise"}
   - {kind: sweep, metric: location_error, x: agent.modules.eyes.noise_distance, file: error-by-noise.png,
      title: "Mean goal-location error (m) against distance noise (sd, fraction of distance)"}
+  - {kind: landmark_network, module: frames, ids: eyes.ids, xy: eyes.xy, pose: world.pose, phase: query, trial: 26,
+     cell: 2, file: landmark-network.png,
+     title: "Landmark units, β-links and the chain of one query (run 0, 5 % noise)"}
+  - {kind: goal_estimates, estimate: frames.goal, located: frames.located, truth: world.goal_ego, pose: world.pose,
+     phase: query, around: 4.0, file: goal-estimates.png, title: "Estimated (red) against true (green) goal, per query, run 0"}

@@ -280,9 +280,11 @@ class LandmarkFrames(Module):
 
     # ------------------------------------------------------------------ recall
 
-    def locate(self, b: int, ids: np.ndarray, xy: np.ndarray, target: int) -> tuple[np.ndarray, float, int]:
+    def locate(self, b: int, ids: np.ndarray, xy: np.ndarray, target: int,
+               trace: dict[int, list[int]] | None = None) -> tuple[np.ndarray, float, int]:
         """(position [ahead, left], ε, chain length) of node ``target`` in row ``b`` by spreading activation
-        from the landmarks in view; (NaN, inf, −1) when it cannot be reached."""
+        from the landmarks in view; (NaN, inf, −1) when it cannot be reached. ``trace``, when given, gets
+        for each node reached through β-units the units its estimate came from (one, or a weighted group)."""
         p = self.params
         N = self.L + self.G
         known = np.zeros(N, bool)
@@ -304,7 +306,7 @@ class LandmarkFrames(Module):
             e2 = np.einsum("uk,uk->u", bu * bu, err[frame[us]] ** 2 + 1.0)
             targets = tgt[us]
             order = np.argsort(targets, kind="stable")  # by target, then unit index (older first)
-            targets, est, e2, bu = targets[order], est[order], e2[order], bu[order]
+            targets, est, e2, bu, us = targets[order], est[order], e2[order], bu[order], us[order]
             step = np.empty(len(targets), bool)
             step[0] = True
             np.not_equal(targets[1:], targets[:-1], out=step[1:])
@@ -317,6 +319,9 @@ class LandmarkFrames(Module):
                 where[uniq, 0] = np.bincount(group, weights=w * est[:, 0]) / wsum
                 where[uniq, 1] = np.bincount(group, weights=w * est[:, 1]) / wsum
                 err[uniq] = np.sqrt(1.0 / wsum)
+                if trace is not None:
+                    for g, node in enumerate(uniq.tolist()):
+                        trace[node] = us[group == g].tolist()
             else:
                 if p.choose == "smallest_beta":
                     norm = np.einsum("uk,uk->u", bu, bu)
@@ -327,10 +332,30 @@ class LandmarkFrames(Module):
                     draw = self.rng.generator(b).random(len(uniq))
                     pick = firsts + np.minimum((draw * sizes).astype(np.int64), sizes - 1)
                 where[uniq], err[uniq] = est[pick], np.sqrt(e2[pick])
+                if trace is not None:
+                    trace.update(zip(uniq.tolist(), ([u] for u in us[pick].tolist())))
             known[uniq] = True
             if known[target]:
                 return where[target].copy(), float(err[target]), level
         return np.full(2, np.nan), math.inf, -1
+
+    def known_in_view(self, b: int, ids: np.ndarray, xy: np.ndarray) -> np.ndarray:
+        """The landmark units this view gives (chain length 0): each identity in view once, with a unit."""
+        return self._view(b, ids, xy, create=False)[0]
+
+    def chain_units(self, b: int, ids: np.ndarray, xy: np.ndarray, target: int) -> list[int]:
+        """The β-units whose estimates the location of node ``target`` from this view was built from: the
+        units that gave the target, then those that gave their frames' landmarks, back to the landmarks in
+        view (empty when it is in view or cannot be reached). For figures (it searches as :meth:`locate`)."""
+        trace: dict[int, list[int]] = {}
+        self.locate(b, ids, xy, target, trace)
+        chain: list[int] = []
+        todo = [target]
+        while todo:
+            for u in trace.pop(todo.pop(), []):
+                chain.append(u)
+                todo.extend(self.unit_frame[b, u].tolist())
+        return chain
 
     # ------------------------------------------------------------------ the tick
 
