@@ -51,3 +51,10 @@ class ScenarioError(Exception):
     def __init__(self, problems: Sequence[Problem]):
         self.problems = sorted(set(problems), key=lambda p: (p.file, p.line, p.col, p.message))
         super().__init__("\n".join(str(p) for p in self.problems))
+
+
+class CapacityError(RuntimeError):
+    """A module's fixed-capacity memory is full at run time: a capacity param is too small for what the run
+    met. The message names the module, the param and a value to set; the job stops as failed (exit 1, as a
+    job that raises; ``summary.json`` records it) and is printed without a traceback. A capacity that can be
+    known too small from the scenario alone is a validation error instead (``Module.check_world``)."""

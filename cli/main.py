@@ -114,6 +114,9 @@ def _failures(outcome) -> None:
     for f in s.get("failures", []):
         where = f" in module '{f['module']}' ({f['type']})" if f.get("module") else ""
         cell = f" (cell {f['cell']})" if s["cells"] else ""
+        if f.get("error", "").startswith("CapacityError: "):  # a capacity param too small: the message says enough
+            typer.echo(f"job {f['job']}{cell} failed: {f['error'][len('CapacityError: '):]}", err=True)
+            continue
         typer.echo(f"job {f['job']}{cell} failed{where}: {f['error']} — traceback in {outcome.path}/summary.json",
                    err=True)
 

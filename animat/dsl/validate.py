@@ -187,6 +187,7 @@ def validate(doc: Document, axes: list[str] | None = None) -> Scenario:
         problems += size_problems(spec, graph, doc)
         problems += _frozen_problems(spec, doc)
         problems += _phase_command_problems(spec, graph, world, doc)
+        problems += _world_fit_problems(modules, [world_params, *phase_world_params], doc)
     if problems:
         raise ScenarioError(_said_once(problems))
     scenario = Scenario(doc, spec, world_cls, world_params, phase_world_params, module_classes,
@@ -226,6 +227,13 @@ def _phase_command_problems(spec: ScenarioSpec, graph: Graph, world, doc: Docume
                 problems.append(doc.problem(path, f"shape mismatch: world command '{cmd}' expects {want} but "
                                             f"{ref} gives {graph.shapes[(ref.module, ref.port)]}"))
     return problems
+
+
+def _world_fit_problems(modules: dict, world_params: list, doc: Document) -> list[Problem]:
+    """Each module's params against the world's, the scenario's and each phase's (``Module.check_world``)."""
+    return [doc.problem(("agent", "modules", name, key), message)
+            for name, mod in modules.items() for wp in world_params if wp is not None
+            for key, message in mod.check_world(wp)]
 
 
 def _said_once(problems: list[Problem]) -> list[Problem]:

@@ -34,7 +34,9 @@ the thesis text does not fix (chapters 7–8 are lost) are ours:
 - An identity reported twice in one view (look-alike kinds, a misidentification)
   is ambiguous and is ignored in that tick.
 - Memory is fixed capacity with ``alive`` masks: ``landmarks`` landmark units
-  (checked at build against the arena's identities, so it cannot overflow) and
+  (default: every identity the arena can show, so that it cannot overflow; a
+  given capacity below the arena's identities is a validation error, and one a
+  run still overflows stops it with a :class:`~animat.errors.CapacityError`) and
   ``per_target`` × (``landmarks`` + ``places``) β-units. It grows with
   landmarks, never with the arena's area.
 
@@ -69,6 +71,7 @@ from pydantic import Field
 
 from animat.module import In, Module, Out, Params, StepContext, module
 
+from .capacity import arena_identities, capacity_error, ordinal
 from .sensors import ARENA, arena_view
 
 
@@ -148,15 +151,26 @@ class LandmarkFrames(Module):
                          "inputs": {"ids": (4,), "xy": (4, 2)},
                          "world": ARENA}
 
+    def check_world(self, world_params) -> list[tuple[str, str]]:
+        n = arena_identities(world_params)
+        given = self.params.landmarks
+        if given is None or n is None or given >= n:
+            return []
+        return [("landmarks", f"{given} landmark units cannot hold the {n} landmark identities the arena shows; "
+                 f"give at least {n}, or leave landmarks out (the default: one unit per identity)")]
+
     def build(self, ctx) -> None:
         view = arena_view(ctx, "landmark_frames")
         p = self.params
         # every identity a landmark_sensor can report (ids or kinds): the default capacity cannot overflow
         idents = len(np.union1d(view.landmark_ids, np.asarray(view.landmark_kinds).ravel()))
-        L = p.landmarks if p.landmarks is not None else max(idents, 1)
+        self.idents = max(idents, 1)
+        L = p.landmarks if p.landmarks is not None else self.idents
         if p.places and p.goal >= p.places:
             raise ValueError(f"landmark_frames '{self.name}': goal {p.goal} is not one of its {p.places} places")
         B = ctx.batch
+        self.run_ids = np.asarray(ctx.runs, np.int64)
+        self.trial = np.zeros(B, np.int64)  # replaced by the step context's trial counts (for errors)
         self.L, self.G = L, p.places
         self.U = p.per_target * (L + p.places)
         self.lm_id = np.full((B, L), -1, np.int64)  # identity of each landmark unit; −1: not alive
@@ -178,8 +192,9 @@ class LandmarkFrames(Module):
             return -1
         free = np.flatnonzero(ids < 0)
         if not len(free):
-            raise RuntimeError(f"landmark_frames '{self.name}': more than landmarks: {self.L} identities seen "
-                               "(raise the capacity)")
+            raise capacity_error(self, "landmarks", self.L, f"saw a {ordinal(self.L + 1)} landmark identity "
+                                 f"({ident})", int(self.run_ids[b]), int(self.trial[b]), self.idents,
+                                 "one unit per identity the arena's landmarks show: leave landmarks out for that")
         ids[free[0]] = ident
         return int(free[0])
 
@@ -364,6 +379,7 @@ class LandmarkFrames(Module):
         ids, xy = x["ids"], x["xy"]
         place = x["place"] if "place" in x else None
         target = self.L + p.goal if self.G else -1
+        self.trial = ctx.trial
         for b in np.flatnonzero(active):
             if ctx.learn:
                 self._learn(b, ids[b], xy[b], int(place[b]) if place is not None else -1)

@@ -18,8 +18,9 @@ layout. This module is that baseline; every choice in it is ours (chapters 7–8
   on the route: its edge displacement turned into the robot's frame.
 
 Memory: fixed capacity with alive masks (``places`` nodes, ``edges`` edges, each a param; the
-defaults are 6 × and 24 × the arena's landmark identities). Exceeding one is an error naming the
-module and the capacity.
+defaults are 6 × and 24 × the arena's landmark identities). Exceeding one stops the run with a
+:class:`~animat.errors.CapacityError` naming the module, the param, the run and trial and a value to
+set (twice the capacity, or the default if that is more).
 """
 
 from __future__ import annotations
@@ -32,6 +33,7 @@ from pydantic import Field
 
 from animat.module import In, Module, Out, Params, module
 
+from .capacity import capacity_error, ordinal
 from .sensors import ARENA, arena_view
 
 
@@ -71,9 +73,12 @@ class TopologicalMap(Module):
         view = arena_view(ctx, "topological_map")
         p = self.params
         idents = max(len(np.union1d(view.landmark_ids, np.asarray(view.landmark_kinds).ravel())), 1)
+        self.idents = idents
         self.N = p.places or 6 * idents
         self.E = p.edges or 24 * idents
         B = ctx.batch
+        self.run_ids = np.asarray(ctx.runs, np.int64)
+        self.trial = np.zeros(B, np.int64)  # replaced by the step context's trial counts (for errors)
         self.sig = np.full((B, self.N, p.signature), -1, np.int64)  # −1 in column 0: not alive
         self.e_from = np.full((B, self.E), -1, np.int64)  # −1: not alive
         self.e_to = np.full((B, self.E), -1, np.int64)
@@ -102,18 +107,24 @@ class TopologicalMap(Module):
             return -1
         free = np.flatnonzero(self.sig[b, :, 0] < 0)
         if not len(free):
-            raise RuntimeError(f"topological_map '{self.name}': more than places: {self.N} places recognised "
-                               "(raise the capacity)")
+            raise self._full(b, "places", self.N, f"recognised a {ordinal(self.N + 1)} place", 6)
         self.sig[b, free[0]] = sig
         return int(free[0])
+
+    def _full(self, b: int, param: str, capacity: int, what: str, per_identity: int):
+        """The error of a full memory: it suggests twice the capacity, or the default if that is more."""
+        default = per_identity * self.idents
+        suggest = max(2 * capacity, default)
+        why = (f"twice {capacity}" if suggest > default else
+               f"the default for this arena: {per_identity} × its {self.idents} landmark identities")
+        return capacity_error(self, param, capacity, what, int(self.run_ids[b]), int(self.trial[b]), suggest, why)
 
     def _edge(self, b: int, a: int, c: int, disp: np.ndarray) -> None:
         e = np.flatnonzero((self.e_from[b] == a) & (self.e_to[b] == c))
         if not len(e):
             free = np.flatnonzero(self.e_from[b] < 0)
             if not len(free):
-                raise RuntimeError(f"topological_map '{self.name}': more than edges: {self.E} transitions "
-                                   "(raise the capacity)")
+                raise self._full(b, "edges", self.E, f"made a {ordinal(self.E + 1)} edge", 24)
             e = free[:1]
             self.e_from[b, e], self.e_to[b, e] = a, c
         k = int(e[0])
@@ -145,6 +156,7 @@ class TopologicalMap(Module):
         p, out, active = self.params, self.out, ctx.active
         ids, pose = x["ids"], x["pose"]
         place = x["place"] if "place" in x else None
+        self.trial = ctx.trial
         for b in np.flatnonzero(active):
             sig = self._signature(ids[b])
             node = -1 if sig is None else self._node(b, sig, create=ctx.learn)

@@ -9,6 +9,7 @@ import pytest
 
 from animat.behaviours.wayfinding.landmark_frames import beta_of, frame_shape  # noqa: E402
 from animat.checks import check_module, standalone, step_context
+from animat.errors import CapacityError
 from animat.registry import MODULES
 
 FRAMES = MODULES["landmark_frames"]
@@ -169,8 +170,11 @@ def test_memory_grows_with_landmarks_and_is_fixed_capacity():
 
 def test_a_capacity_too_small_is_a_clear_error():
     mod = frames(landmarks=3)
-    with pytest.raises(RuntimeError, match=r"landmark_frames 'm': more than landmarks: 3 identities seen"):
+    with pytest.raises(CapacityError) as exc:
         tick(mod, {j: ZIGZAG[j] for j in range(4)}, (3.0, -3.0, 0.0))
+    assert str(exc.value) == ("landmark_frames 'm': landmarks: 3 is too small: run 0 saw a 4th landmark identity (3) "
+                              "in its 1st trial; set agent.modules.m.landmarks to 12 or more (one unit per identity "
+                              "the arena's landmarks show: leave landmarks out for that)")
 
 
 def test_conformance_batched_equals_alone_and_state_round_trip():

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from animat.checks import check_module, standalone, step_context
+from animat.errors import CapacityError
 from animat.registry import MODULES
 
 WORLD = {"type": "arena", "size": [20.0, 10.0], "landmarks": [{"id": i, "at": [1.0 + i, 1.0]} for i in range(8)]}
@@ -55,8 +56,19 @@ def test_no_edge_across_trials_and_capacity_errors_name_the_module():
     assert m.out["edges"][0] == 0
     small = topo(places=1)
     see(small, [0, 1], (0.0, 0.0, 0.0))
-    with pytest.raises(RuntimeError, match=r"topological_map 'm': more than places: 1 places recognised"):
+    with pytest.raises(CapacityError) as exc:
         see(small, [1, 2], (2.0, 0.0, 0.0))
+    assert str(exc.value) == ("topological_map 'm': places: 1 is too small: run 0 recognised a 2nd place in its 1st "
+                              "trial; set agent.modules.m.places to 48 or more (the default for this arena: 6 × its 8 "
+                              "landmark identities)")
+    few = topo(edges=1)
+    see(few, [0, 1], (0.0, 0.0, 0.0))
+    see(few, [1, 2], (2.0, 0.0, 0.0))  # the one edge
+    with pytest.raises(CapacityError) as exc:
+        see(few, [2, 3], (4.0, 0.0, 0.0))
+    assert str(exc.value).startswith("topological_map 'm': edges: 1 is too small: run 0 made a 2nd edge in its 1st "
+                                     "trial; set agent.modules.m.edges to 192 or more (the default for this arena: "
+                                     "24 × its 8")
 
 
 def test_homing_points_back_to_the_origin_and_on_to_a_remembered_place():
