@@ -17,23 +17,28 @@ from animat.module import In, Module, Out, Params, module
 
 class LocationErrorParams(Params):
     goal: int = Field(0, ge=0, description="which goal place (index in world.goal_ego)")
+    radius: float = Field(0.0, ge=0.0, description="an error at most this is a success (output within)")
 
 
 @module("location_error")
 class LocationError(Module):
     """error = ‖estimate − truth[goal]‖ (m) where the way-finder located the goal, NaN where it did not
-    (so a ``nanmean`` or ``nanmedian`` summary averages over located queries; ``located`` counts them)."""
+    (so a ``nanmean`` or ``nanmedian`` summary averages over located queries; ``located`` counts them).
+    Without an ``estimate`` it scores where the robot is, [0, 0] in its own frame: the distance to the goal
+    place (a homing robot's error where it stopped)."""
 
     Params = LocationErrorParams
     inputs: ClassVar = {
-        "estimate": In((2,), doc="the estimated egocentric position [ahead, left] (m)"),
-        "located": In((), np.bool_, doc="the way-finder has an estimate"),
+        "estimate": In((2,), optional=True, doc="the estimated egocentric position [ahead, left] (m; default: "
+                       "the robot's own position)"),
+        "located": In((), np.bool_, optional=True, doc="the way-finder has an estimate (default: yes)"),
         "truth": In(("goals", 2), doc="every goal place in the robot's frame (world.goal_ego)"),
     }
     outputs: ClassVar = {
         "error": Out((), doc="distance between the estimate and the goal's true position (m); NaN: not located",
                      finite=False),
         "located": Out((), doc="1.0 where located, else 0.0 (a mean is the located fraction)"),
+        "within": Out((), doc="1.0 where located with an error at most radius, else 0.0 (a mean: the success share)"),
     }
     example: ClassVar = {"params": {}, "inputs": {"estimate": (2,), "located": (), "truth": (1, 2)}}
 
@@ -44,8 +49,11 @@ class LocationError(Module):
 
     def step(self, x, ctx):
         out, active = self.out, ctx.active
-        d = x["estimate"] - x["truth"][:, self.params.goal]
-        err = np.where(x["located"], np.hypot(d[:, 0], d[:, 1]), np.nan)
+        truth = x["truth"][:, self.params.goal]
+        d = x["estimate"] - truth if "estimate" in x else -truth
+        located = x["located"] if "located" in x else np.ones(len(truth), bool)
+        err = np.where(located, np.hypot(d[:, 0], d[:, 1]), np.nan)
         np.copyto(out["error"], err, where=active)
-        np.copyto(out["located"], x["located"].astype(np.float64), where=active)
+        np.copyto(out["located"], located.astype(np.float64), where=active)
+        np.copyto(out["within"], (located & (err <= self.params.radius)).astype(np.float64), where=active)
         return out

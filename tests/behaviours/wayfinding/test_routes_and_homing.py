@@ -85,6 +85,31 @@ def test_homing_points_back_to_the_origin_and_on_to_a_remembered_place():
     assert out["confidence"][0] == pytest.approx(1 / (1 + 0.05 * 2.0))
 
 
+def test_homing_waits_for_the_excursion_and_says_when_it_believes_it_is_home():
+    home = standalone(MODULES["homing"], {"after": 5.0, "arrive": 0.5}, {"pose": (3,), "travelled": ()})
+    home.reset(np.ones(1, bool))
+
+    def at(x, y, heading, travelled):
+        return home.step({"pose": np.array([[x, y, heading]]), "travelled": np.array([travelled])}, step_context())
+
+    out = at(3.0, 0.0, 0.0, 4.0)  # 4 m out: still the excursion
+    assert not out["located"][0] and not out["arrived"][0] and np.array_equal(out["goal"][0], [0.0, 0.0])
+    out = at(3.0, 0.0, 0.0, 6.0)  # 6 m: the way back, the origin 3 m behind
+    assert out["located"][0] and np.allclose(out["goal"][0], [-3.0, 0.0]) and not out["arrived"][0]
+    out = at(0.3, 0.4, math.pi, 9.0)  # 0.5 m from the origin: home
+    assert out["arrived"][0] and out["distance"][0] == pytest.approx(0.5)
+    assert at(2.0, 0.0, 0.0, 11.0)["arrived"][0]  # it stays home for the rest of the trial
+    home.reset(np.ones(1, bool))
+    assert not at(0.0, 0.0, 0.0, 0.0)["arrived"][0]  # a new trial
+
+
+def test_location_error_without_an_estimate_scores_where_the_robot_is():
+    score = standalone(MODULES["location_error"], {"radius": 0.5}, {"truth": (1, 2)}, batch=2)
+    out = score.step({"truth": np.array([[[0.3, -0.4]], [[3.0, 4.0]]])}, step_context(batch=2))
+    assert np.allclose(out["error"], [0.5, 5.0]) and np.array_equal(out["within"], [1.0, 0.0])
+    assert np.array_equal(out["located"], [1.0, 1.0])
+
+
 @pytest.mark.parametrize("name", ["topological_map", "homing"])
 def test_conformance(name):
     check_module(MODULES[name])
