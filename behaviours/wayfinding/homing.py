@@ -52,7 +52,8 @@ class Homing(Module):
         "arrived": Out((), np.bool_, doc="the vector offered has been shorter than arrive in this trial"),
     }
     state: ClassVar = ("point", "known", "since", "arrived")
-    example: ClassVar = {"params": {"remember": 0, "after": 0.5, "arrive": 1.0}, "inputs": {"pose": (3,), "travelled": (), "place": ()}}
+    example: ClassVar = {"params": {"remember": 0, "after": 0.5, "arrive": 1.0},
+                         "inputs": {"pose": (3,), "travelled": (), "place": ()}}
 
     def build(self, ctx) -> None:
         B = ctx.batch

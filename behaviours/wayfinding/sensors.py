@@ -3,8 +3,9 @@
 - ``landmark_sensor``: the landmarks the robot can see, each as an identity and a
   position in the robot's egocentric frame [ahead, left] (m). A landmark is seen
   when it is within ``range``, inside the field of view and not occluded: a ray
-  from the robot's centre to it (``ArenaView.raycast``, the robot's own shape
-  skipped) reaches it before any obstacle or wall. Noise (ours, docs/literature.md ch. 8
+  from the robot's centre to it reaches it before any obstacle or wall (the rays
+  of every landmark and row of a tick in one vectorised call,
+  ``ArenaView.raycast_rows``, which gives pymunk's ``segment_query_first``). Noise (ours, docs/literature.md ch. 8
   leaves the noise model to us): distance d·(1 + σ_d·ε₁), bearing θ + σ_b·ε₂,
   ε ~ N(0, 1), and with probability ``misidentify`` the identity reported is
   another one, drawn uniformly from the rest. With ``report: kind`` it reports
@@ -99,17 +100,21 @@ class LandmarkSensor(Module):
         wrong = self.rng.uniform(2 * K, mask=active).reshape(-1, K, 2) if p.misidentify > 0.0 else None
         choices = np.unique(idents) if p.misidentify > 0.0 else None
         xy, ids = self._xy, self._ids
-        for b in np.flatnonzero(active):
+        rows = np.flatnonzero(active)
+        clear = None
+        if p.occlusion and len(rows) and where.shape[1]:  # every landmark's ray at once (pymunk's own answer)
+            clear = np.ones(near.shape, bool)
+            clear[rows] = view.raycast_rows(rows, pose[rows, :2], where[rows]) >= 1.0
+        for b in rows:
             xy[b] = 0.0
             ids[b] = -1
             cand = np.flatnonzero(near[b])
             cand = cand[np.argsort(dist[b, cand], kind="stable")]
             n = 0
-            x0, y0 = float(pose[b, 0]), float(pose[b, 1])
             for j in cand:
                 if n == K:
                     break
-                if p.occlusion and view.raycast(b, x0, y0, float(where[b, j, 0]), float(where[b, j, 1])) < 1.0:
+                if clear is not None and not clear[b, j]:
                     continue
                 d, th = float(dist[b, j]), float(bearing[b, j])
                 if eps is not None:

@@ -32,6 +32,23 @@ def test_landmarks_in_view_by_hand_nearest_first_and_occluded_ones_hidden():
     assert eyes(slots=1).step({}, step_context())["ids"][0].tolist() == [2]
 
 
+def test_the_vectorised_occlusion_test_agrees_with_pymunk_ray_by_ray():
+    world = {"type": "arena", "size": [12.0, 12.0], "start": {"clearance": 0.1},
+             "layout": {"random": {"count": 12, "size": [0.3, 1.0], "clearance": 0.3},
+                        "landmarks": {"count": 30, "clearance": 0.3}, "seed": 0, "per": "run"}}
+    mod = standalone(MODULES["landmark_sensor"], {"range": 8.0, "slots": 30}, world=world, batch=20)
+    out = mod.step({}, step_context(20))
+    view, hidden = mod.view, 0
+    for b in range(20):  # the reference: pymunk's segment query for each landmark in range, nearest first
+        x, y = view.pose[b, :2]
+        d = np.hypot(*(view.landmarks[b] - [x, y]).T)
+        near = [j for j in np.argsort(d, kind="stable") if d[j] <= 8.0]
+        seen = [int(view.landmark_ids[j]) for j in near if view.raycast(b, x, y, *view.landmarks[b, j]) >= 1.0]
+        hidden += len(near) - len(seen)
+        assert out["ids"][b, :len(seen)].tolist() == seen and (out["ids"][b, len(seen):] == -1).all()
+    assert hidden > 20  # the layout hides landmarks: the test tests occlusion
+
+
 def test_noise_scales_with_distance_and_misidentification_swaps_identities():
     out = standalone(MODULES["landmark_sensor"], {"range": 6.0, "slots": 2, "noise_distance": 0.1},
                      world=ROOM, batch=400).step({}, step_context(400))
