@@ -80,6 +80,28 @@ def test_an_interrupted_run_resumes_to_the_same_numbers_with_its_memory(tmp_path
     assert (out / "metrics.csv").read_text() == (whole / "metrics.csv").read_text()
 
 
+HOMING = SCENARIOS / "ch7_homing.yaml"
+HOMING_SHORT = ["runs=2", "schedule.trials=3", "sweep={agent.modules.pi.drift: [0.0, 0.03]}", "expect=[]"]
+
+
+def test_homing_brings_the_robot_back_and_drift_sends_it_astray(tmp_path):
+    run_dir, outcome = _run(HOMING, tmp_path, HOMING_SHORT, workers=1)
+    assert outcome.status == "complete"
+    cells = {c["params"]["agent.modules.pi.drift"]: c["metrics"] for c in outcome.summary["cells"]}
+    exact, drifting = cells[0.0], cells[0.03]
+    # measured on these 2 runs × 3 excursions: every excursion about 30 m, the robot believes itself home in each;
+    # mean error 0.52 m without drift (the collisions'), 5.2 m with 0.03 rad/m; the one excursion without a
+    # collision stopped 0.097 m from the nest
+    assert min(exact["path_length"]["values"]) > 25.0 and exact["arrived"]["mean"] == 1.0
+    assert exact["homing_error"]["mean"] < 1.5 and drifting["homing_error"]["mean"] > 3.0
+    rows = (run_dir / "metrics.csv").read_text().splitlines()
+    head = rows[0].split(",")
+    clean = [float(r.split(",")[head.index("homing_error")]) for r in rows[1:]
+             if r.startswith("0,") and float(r.split(",")[head.index("collision")]) == 0.0]
+    # without noise, drift or a collision, the robot stops where the integrator says the nest is: within arrive
+    assert clean and max(clean) <= 0.1 + 1e-9
+
+
 def _paired_upper(a: list[float], b: list[float]) -> float:
     """The upper end of a 95 % t-interval on the mean of the paired differences a − b."""
     from animat.metrics import _T95
@@ -89,7 +111,8 @@ def _paired_upper(a: list[float], b: list[float]) -> float:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["ch8_landmark_frames.yaml", "ch8_frame_choice.yaml", "ch7_topological_routes.yaml"])
+@pytest.mark.parametrize("name", ["ch8_landmark_frames.yaml", "ch8_frame_choice.yaml", "ch7_topological_routes.yaml",
+                                  "ch7_homing.yaml"])
 def test_full_wayfinding(tmp_path, name):
     run_dir, outcome = _run(SCENARIOS / name, tmp_path, [], workers=1)
     assert outcome.status == "complete"
