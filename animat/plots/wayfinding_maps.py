@@ -33,7 +33,7 @@ def to_arena(pose: np.ndarray, ego: np.ndarray) -> np.ndarray:
     return np.stack([pose[:, 0] + c * ego[:, 0] - s * ego[:, 1], pose[:, 1] + s * ego[:, 0] + c * ego[:, 1]], axis=1)
 
 
-def trial_landmarks(scenario, run: int, phase: int, trial: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def identified_landmarks(scenario, run: int, phase: int, trial: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(positions (L, 2), ids (L,), kinds (L,)) of every landmark of ``trial`` of run ``run`` (fixed ones first),
     as the world placed them."""
     from ..module import BuildContext
@@ -100,7 +100,7 @@ def network_drawing(scenario, run_dir: Path, f) -> NetworkDrawing:
         raise ValueError(f"'{f.module}' is a {type(mod).type_name} module, not landmark_frames")
     phase = _phase_index(sc, f.phase)
     params, obstacles = trial_obstacles(sc, f.run, phase, f.trial)
-    where, ids, kinds = trial_landmarks(sc, f.run, phase, f.trial)
+    where, ids, kinds = identified_landmarks(sc, f.run, phase, f.trial)
 
     def position(ident: int) -> np.ndarray:
         hit = np.flatnonzero(ids == ident)
