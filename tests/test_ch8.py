@@ -81,7 +81,8 @@ def test_an_interrupted_run_resumes_to_the_same_numbers_with_its_memory(tmp_path
 
 
 HOMING = SCENARIOS / "ch7_homing.yaml"
-HOMING_SHORT = ["runs=2", "schedule.trials=3", "sweep={agent.modules.pi.drift: [0.0, 0.03]}", "expect=[]"]
+HOMING_SHORT = ["runs=2", "schedule.trials=3", "expect=[]",
+                "sweep={agent.modules.pi.drift: [0.0, 0.03], agent.modules.pi.noise_turn: [0.0]}"]
 
 
 def test_homing_brings_the_robot_back_and_drift_sends_it_astray(tmp_path):
