@@ -57,4 +57,4 @@ class CapacityError(RuntimeError):
     """A module's fixed-capacity memory is full at run time: a capacity param is too small for what the run
     met. The message names the module, the param and a value to set; the job stops as failed (exit 1, as a
     job that raises; ``summary.json`` records it) and is printed without a traceback. A capacity that can be
-    known too small from the scenario alone is a validation error instead (``Module.check_world``)."""
+    known too small from the scenario alone is a validation error instead (``Module.check_against_world``)."""

@@ -146,7 +146,7 @@ class Module(Component):
 
     example: ClassVar[dict] = {}  # {"params": {...}, "inputs": {port: shape}} for check_module
 
-    def check_world(self, world_params: Any) -> list[tuple[str, str]]:
+    def check_against_world(self, world_params: Any) -> list[tuple[str, str]]:
         """Problems of params against the world's params (the scenario's, and each phase's), as (param key,
         message), reported at validation at that key (a capacity smaller than the world's landmarks)."""
         return []

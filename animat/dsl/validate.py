@@ -231,10 +231,10 @@ def _phase_command_problems(spec: ScenarioSpec, graph: Graph, world, doc: Docume
 
 
 def _world_fit_problems(modules: dict, world_params: list, doc: Document) -> list[Problem]:
-    """Each module's params against the world's, the scenario's and each phase's (``Module.check_world``)."""
+    """Each module's params against the world's, the scenario's and each phase's (``Module.check_against_world``)."""
     return [doc.problem(("agent", "modules", name, key), message)
             for name, mod in modules.items() for wp in world_params if wp is not None
-            for key, message in mod.check_world(wp)]
+            for key, message in mod.check_against_world(wp)]
 
 
 def _skip_problems(spec: ScenarioSpec, graph: Graph, doc: Document) -> list[Problem]:

@@ -151,7 +151,7 @@ class LandmarkFrames(Module):
                          "inputs": {"ids": (4,), "xy": (4, 2)},
                          "world": ARENA}
 
-    def check_world(self, world_params) -> list[tuple[str, str]]:
+    def check_against_world(self, world_params) -> list[tuple[str, str]]:
         n = arena_identities(world_params)
         given = self.params.landmarks
         if given is None or n is None or given >= n:
