@@ -10,8 +10,9 @@ after a SIGKILL of the driver they stayed 62.6 s (docs/scaling.md).
 
 The janitor is a small process in a session of its own (a terminal's Ctrl-C, or a signal
 to the driver's process group, does not reach it) holding the read end of a pipe whose
-write end only the driver has. Every second it notes the processes below Ray's own (what
-the raylet started: agents, workers). When the pipe ends without the driver having said
+write end only the driver has. Every half second it notes the processes below Ray's own
+(what the raylet started: agents, workers); a process started less than that before the
+driver's death can be missed. When the pipe ends without the driver having said
 ``bye`` — the driver is gone, however it died — it SIGKILLs every noted process still
 alive (the same pid with the same start time: never a newcomer that reused a pid) and
 exits. :meth:`animat.backends.ray.RayBackend.close` stops Ray and says ``bye``.
@@ -27,7 +28,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-POLL_S = 1.0
+POLL_S = 0.5
 BYE = b"bye\n"
 
 
@@ -35,13 +36,19 @@ def supported() -> bool:
     return sys.platform.startswith("linux") and Path("/proc/self/stat").exists()
 
 
-def start(pids: list[int]) -> subprocess.Popen | None:
-    """A janitor for the processes ``pids`` (Ray's own) and everything they start."""
+def start(pids: list[int], ready_s: float = 30.0) -> subprocess.Popen | None:
+    """A janitor for the processes ``pids`` (Ray's own) and everything they start; returns once it has
+    taken its first look (or after ``ready_s``). It runs this file alone (``-I``: no animat import,
+    nothing of the environment), so it starts in tens of milliseconds even on a loaded machine."""
     if not supported() or not pids:
         return None
-    return subprocess.Popen([sys.executable, "-m", "animat.backends.janitor", *map(str, pids)],
-                            stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+    proc = subprocess.Popen([sys.executable, "-I", str(Path(__file__).resolve()), *map(str, pids)],
+                            stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
                             start_new_session=True)
+    ready, _, _ = select.select([proc.stdout], [], [], ready_s)
+    if ready:
+        proc.stdout.readline()
+    return proc
 
 
 def release(proc: subprocess.Popen | None) -> None:
@@ -117,6 +124,8 @@ def main(argv: list[str]) -> int:
     roots = [int(a) for a in argv]
     known: dict[int, int] = {}
     note(roots, known)
+    sys.stdout.write("ready\n")
+    sys.stdout.flush()
     while True:
         ready, _, _ = select.select([sys.stdin.buffer], [], [], POLL_S)
         if ready:
