@@ -85,10 +85,10 @@ def test_a_setting_whose_job_raises_is_a_failed_trial_and_the_study_goes_on(tmp_
 
 
 def test_ctrl_c_with_two_settings_in_flight_resumes_both(tmp_path):
-    """SIGINT while two workers evaluate two settings: exit 130, both failed and queued again with their
-    params; --resume --workers 2 finishes them from their checkpoints to the numbers an uninterrupted
-    evaluation gives."""
-    path = write(tmp_path, trials=800, settings=6, sampler="random")
+    """SIGINT while two workers evaluate two settings: exit 130, each one stopped (a setting at its last
+    tick may finish instead) failed and queued again with its params; --resume --workers 2 finishes them
+    from their checkpoints to the numbers an uninterrupted evaluation gives."""
+    path = write(tmp_path, trials=1500, settings=6, sampler="random")
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "animat.cli.main", "tune", str(path), "--out", str(out), "-q", "--workers", "2"]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -106,7 +106,7 @@ def test_ctrl_c_with_two_settings_in_flight_resumes_both(tmp_path):
     assert f"animat tune --resume {run_dir}" in stdout
     trials = optuna.load_study(study_name="walk", storage=storage_url(run_dir)).trials
     states = [t.state.name for t in trials]
-    assert states.count("FAIL") == 2 and states.count("WAITING") == 2, states
+    assert states.count("FAIL") == states.count("WAITING") in (1, 2), states
     stopped = [t for t in trials if t.state.name == "FAIL"]
 
     r = subprocess.run([sys.executable, "-m", "animat.cli.main", "tune", "--resume", str(run_dir), "-q",
