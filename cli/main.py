@@ -218,6 +218,8 @@ def replay(
                                       "0, 1, … (e.g. none,frames,routes,homing)."),
     estimate: str | None = typer.Option(None, "--estimate", help="A recorded (2,) point in the robot's frame "
                                         "(e.g. choose.goal): drawn as a red × where it puts the goal."),
+    when: str | None = typer.Option(None, "--when", help="PORT=VALUE: colour only the steps where the recorded "
+                                    "PORT has VALUE (e.g. by_arbiter.winner=3: the goal taxis drives)."),
 ) -> None:
     """Render a recorded arena trial as an animation, headless (matplotlib)."""
     from animat.plots.arena import replay as render
@@ -241,6 +243,16 @@ def replay(
     if cell is not None and cell >= max(len(scenario.cells), 1):
         typer.echo(f"--cell: {cell} is not a cell (the run has {len(scenario.cells) or 'no'} sweep cells)", err=True)
         raise typer.Exit(2)
+    gate = None
+    if when is not None:
+        port, sep, value = when.partition("=")
+        try:
+            gate = (port, int(value))
+        except ValueError:
+            gate = None
+        if not sep or gate is None:
+            typer.echo(f"--when: expected PORT=INTEGER (e.g. by_arbiter.winner=3), got {when!r}", err=True)
+            raise typer.Exit(2)
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
@@ -258,7 +270,7 @@ def replay(
         with bar:
             frames = render(scenario, probes, out, trial - 1, run=run, phase=phase, cell=cell, fps=fps, every=every,
                             progress=advance, colour=colour, estimate=estimate,
-                            labels=labels.split(",") if labels else None)
+                            labels=labels.split(",") if labels else None, colour_when=gate)
     except ValueError as exc:
         typer.echo(str(exc), err=True)
         raise typer.Exit(2) from None

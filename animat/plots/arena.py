@@ -166,7 +166,12 @@ def trajectories(scenario, probes: dict, f, path: Path) -> None:
                     ax.plot(xy[:, 0], xy[:, 1], "*", color="tab:orange", ms=6, ls="none")
             if len(pose):
                 if f.colour:
-                    values = trial_poses(probes, prefix + f.colour, f.run, phase, trial)
+                    values = trial_poses(probes, prefix + f.colour, f.run, phase, trial).ravel().astype(np.int64)
+                    if f.colour_when:
+                        (port, want), = f.colour_when.items()
+                        gate = trial_poses(probes, prefix + port, f.run, phase, trial).ravel()
+                        n = min(len(values), len(gate))
+                        values = np.where(gate[:n] == want, values[:n], 0)
                     for k in draw_coloured_path(ax, pose, values):
                         used.setdefault(k, value_label(f.labels, k))
                 else:
@@ -203,11 +208,12 @@ def _listing(trials: list[int], most: int = 12) -> str:
 def replay(scenario, probes: dict, out: Path, trial: int, run: int = 0, phase: str | None = None,
            cell: int | None = None, pose: str = "world.pose", fps: int = 20, every: int = 1,
            progress=None, colour: str | None = None, labels: list[str] | None = None,
-           estimate: str | None = None) -> int:
+           estimate: str | None = None, colour_when: tuple[str, int] | None = None) -> int:
     """Render one recorded trial as an animation (GIF by Pillow, or MP4 by ffmpeg, from the suffix of
     ``out``), headless. Returns the number of frames. ``progress(frame, frames)`` is called as each
     frame is written. ``colour`` (a recorded integer port, e.g. an arbiter's ``winner``) colours the path
-    by its value and names the value in the title (``labels``); ``estimate`` (a recorded (2,) point in the
+    by its value and names the value in the title (``labels``), where ``colour_when`` = (port, value)
+    holds if given (grey elsewhere); ``estimate`` (a recorded (2,) point in the
     robot's frame, e.g. a way-finder's ``goal``) is drawn where it puts that point in the arena."""
     import matplotlib
 
@@ -234,7 +240,8 @@ def replay(scenario, probes: dict, out: Path, trial: int, run: int = 0, phase: s
         raise ValueError(f"trial {trial + 1} of run {run} (phase {phase or 'the first'}) has no recorded {pose}; "
                          + hint)
     extra = {}
-    for what, port in (("colour", colour), ("estimate", estimate)):
+    for what, port in (("colour", colour), ("estimate", estimate),
+                       ("when", colour_when[0] if colour_when else None)):
         if port is None:
             continue
         values = trial_poses(probes, prefix + port, run, ph, trial)
@@ -243,6 +250,8 @@ def replay(scenario, probes: dict, out: Path, trial: int, run: int = 0, phase: s
                              f"({len(values)} of {len(poses)} steps); record it with `record: [{{port: {port}, "
                              "every: tick}]`")
         extra[what] = values[: len(poses)][::every]
+    if "colour" in extra and "when" in extra:  # colour only the steps where the gate port has its value
+        extra["colour"] = np.where(extra["when"].ravel() == colour_when[1], extra["colour"].ravel(), 0)
     params, obstacles = trial_obstacles(sc, run, ph, trial)
     poses = poses[::every]
     fig, ax = plt.subplots(figsize=(5, 5))
@@ -303,6 +312,9 @@ class Trajectories(Figure):
                                "is coloured by its value, 0 grey")
     labels: list[str] = Field(default_factory=list, description="names of the colour port's values 0, 1, …, "
                               "for the legend")
+    colour_when: dict[str, int] = Field(default_factory=dict, description="{recorded port: value}: colour only "
+                                        "the steps where that port has that value (e.g. the priority arbiter's "
+                                        "winner is the goal taxis); the others grey")
     where: dict[str, Any] = Field(default_factory=dict, description="sweep param -> value: draw only these "
                                   "cells (default: every cell, one row each)")
     landmarks: bool = Field(False, description="mark the trial's landmarks (fixed and random) with stars")
@@ -316,6 +328,10 @@ class Trajectories(Figure):
         ctx.recorded_port(self.points, ("points",))
         ctx.recorded_port(self.output, ("output",))
         ctx.recorded_port(self.colour, ("colour",))
+        for port in self.colour_when:
+            ctx.recorded_port(port, ("colour_when",))
+        if len(self.colour_when) > 1:
+            ctx.problem(("colour_when",), "give one port")
         for k in self.where:
             ctx.axis(k)
         ctx.phase(self.phase)

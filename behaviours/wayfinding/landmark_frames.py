@@ -56,7 +56,7 @@ one reading's error in each stored coordinate). A target reached by several
 The search stops when the goal is known, or after ``max_chain`` levels.
 
 Outputs for an arbiter: ``goal`` (the estimate [ahead, left], m), ``bearing`` and
-``distance``, ``located`` (it has an estimate), ``confidence`` = 1/(1 + ε) (0 when
+``distance``, ``located`` (it has an estimate), ``confidence`` = 1/(1 + error_scale·ε) (0 when
 not located), ``chain`` (the chain length used) and the counts of units.
 """
 
@@ -92,6 +92,9 @@ class LandmarkFramesParams(Params):
     max_chain: int = Field(32, ge=1, description="most levels of spreading activation")
     locate_while_learning: bool = Field(True, description="search for the goal on learning ticks too (false: a "
                                         "tour whose outputs nothing reads skips the search; outputs: not located)")
+    error_scale: float = Field(1.0, gt=0.0, description="metres of error per unit of ε (about one reading's sd: "
+                               "the sensor's noise × a typical distance), so that confidence = 1/(1 + error_scale·ε) "
+                               "is 1/(1 + predicted metres), commensurable with other way-finders' for an arbiter")
 
 
 def frame_shape(P: np.ndarray) -> float:
@@ -141,7 +144,8 @@ class LandmarkFrames(Module):
         "bearing": Out((), doc="its bearing (rad, anticlockwise from ahead)"),
         "distance": Out((), doc="its distance (m)"),
         "located": Out((), np.bool_, doc="an estimate exists"),
-        "confidence": Out((), doc="1 / (1 + ε), ε the predicted error in readings' noise (0: not located)"),
+        "confidence": Out((), doc="1 / (1 + error_scale·ε), ε the predicted error in readings' noise "
+                          "(0: not located)"),
         "chain": Out((), doc="chain length of the estimate: β-units in series (−1: not located)"),
         "units": Out((), doc="β-units stored"),
         "landmark_units": Out((), doc="landmark units stored"),
@@ -392,7 +396,7 @@ class LandmarkFrames(Module):
             out["bearing"][b] = math.atan2(g[1], g[0]) if ok else 0.0
             out["distance"][b] = math.hypot(g[0], g[1]) if ok else 0.0
             out["located"][b] = ok
-            out["confidence"][b] = 1.0 / (1.0 + e) if ok else 0.0
+            out["confidence"][b] = 1.0 / (1.0 + p.error_scale * e) if ok else 0.0
             out["chain"][b] = n
             out["units"][b] = self.unit_alive[b].sum()
             out["landmark_units"][b] = (self.lm_id[b] >= 0).sum()
