@@ -24,7 +24,7 @@ BASE_COLUMNS = ("run", "phase", "trial", "trial_steps", "trial_return", "truncat
 _INT_COLUMNS = ("run", "phase", "trial")  # the rest are float64
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)  # not frozen: a frozen dataclass costs several times more to build, once per trial end
 class TrialEnd:
     """The trials that ended at one tick, one entry per row: what the scheduler hands the recorder.
 

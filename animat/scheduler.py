@@ -306,6 +306,9 @@ class Simulation:
         if self.progress is not None:  # trials skipped by a stop criterion count as done
             skipped = int((ph.trials - done_in_phase)[finished].sum())
             self.progress(len(idx) + skipped, 0)
+        if not finished.any():  # the common case: every ended row goes on to its next trial
+            self._reset_rows(ended, idx)
+            return
         ctx.active[idx[finished]] = False
         if not finished.all():
             rows = idx[~finished]

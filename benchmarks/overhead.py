@@ -161,6 +161,23 @@ def sequential(scenario: Scenario, runs: np.ndarray) -> Result:
                   np.concatenate([r.trials for r in parts]))
 
 
+def trial_end_share(scenario: Scenario, runs: np.ndarray) -> float:
+    """The share of one engine run's CPU time spent ending trials (``Simulation._end_trials``: the
+    modules' ``end_trial``, the recorder's trial-end record, stop criteria and resets)."""
+    sim = Simulation(scenario, runs)
+    inner, spent = sim._end_trials, [0.0]
+
+    def timed(ended, ph):
+        t0 = cpu()
+        inner(ended, ph)
+        spent[0] += cpu() - t0
+
+    sim._end_trials = timed
+    t0 = cpu()
+    sim.run()
+    return spent[0] / (cpu() - t0)
+
+
 def profile_engine(scenario: Scenario, runs: np.ndarray, top: int = 10) -> None:
     """cProfile one engine run (build excluded); print the top entries by cumulative time."""
     sim = Simulation(scenario, runs)
@@ -225,6 +242,8 @@ def main() -> None:
     print(f"trials per run: mean {engine.trials.mean():.0f}, max {engine.trials.max()}")
     print(f"(best of {args.repeats} repeats per side, CPU seconds)")
     report(engine, build_s, hand, seq, n_seq, args.runs)
+    print(f"trial-end path: {100 * trial_end_share(scenario, runs):.0f}% of the engine's run "
+          "(end_trial hooks, trial-end record, stop criteria, resets)")
     if args.profile:
         profile_engine(scenario, runs)
     print(ratio_line(f"overhead_random_walk_B{args.runs}", ratios))
