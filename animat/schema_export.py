@@ -233,6 +233,17 @@ def _plugin(kind: str) -> dict[str, Any]:
             "additionalProperties": True}
 
 
+def _use() -> dict[str, Any]:
+    """A ``use:`` entry (animat/dsl/templates.py): a template's name or file, its params, its inputs."""
+    return {"title": "use: a template", "type": "object",
+            "properties": {"use": {"type": "string", "description": "a shipped template's name "
+                                   "(local_navigation) or a YAML file relative to the scenario"},
+                           "with": {"type": "object", "description": "the template's params"},
+                           "inputs": {"type": "object", "additionalProperties": {"type": "string"},
+                                      "description": "the template's in.<name> inputs"}},
+            "required": ["use"], "additionalProperties": False}
+
+
 # ----------------------------------------------------------------------------- the schema
 
 
@@ -262,6 +273,10 @@ def scenario_json_schema() -> dict[str, Any]:
         plugin = _unique(f"{kind}.plugin", defs)
         defs[plugin] = _plugin(kind)
         branches.append({"$ref": REF + plugin})
+        if kind == "module":  # a use: entry, expanded into the template's modules at load
+            use = _unique("module.use", defs)
+            defs[use] = _use()
+            branches.append({"$ref": REF + use})
         known = ", ".join(sorted(table)) or "none"
         defs[title] = {"title": title, "oneOf": branches,
                        "description": f"a {kind}: its type and params (registered types: {known})"}

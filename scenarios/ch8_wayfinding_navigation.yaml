@@ -142,7 +142,10 @@ expect:
   # arbiter 1.00 / 1.148 / 0.206; frames 1.00 / 1.215 / 0.202; routes 0.34 / 2.50 / 0.331; homing 0.01 / —
   # / 0.463; oracle 1.00 / 1.143 / 0.194; ch. 6 controller alone 0.15 / 2.11 / 0.401; wander 0.09 / 2.83 / 0.595.
   # Arbiter − frames path ratio, paired by test: −0.067, 95 % interval [−0.126, −0.008] (n = 100).
-  # One seed set only: the full file costs about 25 CPU-minutes (see scenarios/README.md).
+  # Seed 7: arbiter 0.969 / 1.162 / 0.262; frames 1.00 / 1.284 / 0.223; routes 0.29; homing 0.04; oracle
+  # 1.00 / 1.211; ch. 6 alone 0.10 (0.378 /m); wander 0.05. Seed 11: arbiter 0.98 / 1.173 / 0.182; frames
+  # 1.00 / 1.252; routes 0.23; homing 0.05; oracle 1.00 / 1.186; ch. 6 alone 0.14 (0.467 /m); wander 0.02.
+  # Every claim below holds on all three seed sets.
   - {metric: success, rule: "mean >= 0.9", where: {agent.commands.drive: by_arbiter.command},
      thesis: "the arbiter over three partial models reaches ≥ 90 % of unseen goals (the issue's goal)"}
   - {metric: path_ratio, rule: "mean <= 1.5", where: {agent.commands.drive: by_arbiter.command},
@@ -177,3 +180,14 @@ figures:
      title: "Share of homing tests that reach the goal, by strategy"}
   - {kind: sweep, metric: path_ratio, x: agent.commands.drive,
      file: path-ratio.png, title: "Path ratio (successful tests), by strategy"}
+quick:                            # a smoke run, too short for any claim (the _fast file is the suite's short version)
+  runs: 2
+  expect: []
+  figures: []
+  schedule.phases.0.trials: 3
+  schedule.phases.0.max_steps: 100
+  schedule.phases.1.trials: 1
+  schedule.phases.1.max_steps: 200
+  schedule.phases.3.trials: 2
+  schedule.phases.3.max_steps: 400
+  agent.modules.clock.ticks: 100

@@ -162,3 +162,14 @@ figures:
      colour_when: {by_arbiter.winner: 3},
      landmarks: true, phase: test, at: [0, 1], where: {agent.commands.drive: by_arbiter.command},
      file: arbiter-trajectories.png, title: "Run 0, tests 1–2: the way home coloured by the model followed"}
+quick:                            # a smoke run, too short for any claim (the _fast file is the suite's short version)
+  runs: 2
+  expect: []
+  figures: []
+  schedule.phases.0.trials: 3
+  schedule.phases.0.max_steps: 100
+  schedule.phases.1.trials: 1
+  schedule.phases.1.max_steps: 200
+  schedule.phases.3.trials: 2
+  schedule.phases.3.max_steps: 400
+  agent.modules.clock.ticks: 100

@@ -37,7 +37,7 @@ def _branches(schema: dict, title: str) -> dict[str, dict]:
     out = {}
     for ref in schema["$defs"][title]["oneOf"]:
         branch = _deref(schema, ref)
-        const = branch["properties"]["type"].get("const")
+        const = branch["properties"].get("type", {}).get("const")
         if const is not None:
             out[const] = branch
     return out
@@ -99,7 +99,11 @@ def _check_keys(schema: dict, data: dict) -> list[str]:
     worlds, modules = _branches(schema, "World"), _branches(schema, "Module")
     entries = [("world", data["world"], worlds)]
     entries += [(f"agent.modules.{n}", m, modules) for n, m in data["agent"]["modules"].items()]
+    use = _deref(schema, {"$ref": "#/$defs/module.use"})
     for where, entry, table in entries:
+        if "use" in entry:  # a template instance: checked against the use: branch
+            problems += [f"{where}.{k}: not allowed" for k in sorted(set(entry) - set(use["properties"]))]
+            continue
         branch = table.get(entry["type"])
         if branch is None:
             problems.append(f"{where}: type {entry['type']!r} not in the schema")
