@@ -5,6 +5,9 @@ A module is a small class with typed class attributes (compare Gymnasium's
 ``outputs`` (ports whose shapes may name symbols bound at build time), and
 ``state`` (the names of the numpy arrays that make up what it has learned and
 what it remembers within a trial). Every array has the batch axis first.
+``row_params`` names the params (``lr``, ``init.width``) whose code works as well with one value
+per row, a ``(B,)`` array, as with one number: rows of a batch may then differ in them
+(:mod:`animat.row_params`; ``animat tune`` evaluates many settings as rows of one batch).
 
 Lifecycle, called by the scheduler (see :mod:`animat.scheduler` for the tick)::
 
@@ -98,6 +101,7 @@ class Component:
     inputs: ClassVar[dict[str, In]] = {}
     outputs: ClassVar[dict[str, Out]] = {}
     state: ClassVar[tuple[str, ...]] = ()
+    row_params: ClassVar[tuple[str, ...]] = ()  # params that may take one value per row (animat/row_params.py)
     type_name: ClassVar[str] = ""
 
     def __init__(self, name: str, params: BaseModel):
@@ -160,6 +164,14 @@ class Module(Component):
 
     def end_trial(self, mask: np.ndarray, ctx: StepContext) -> None:
         """A trial ended in the rows of ``mask`` (before metrics are taken)."""
+
+
+def per_row(value, ndim: int):
+    """A param that may hold one value per row (a ``row_params`` entry), shaped to multiply an array of
+    ``ndim`` dimensions, batch first: a scalar stays a scalar, a ``(B,)`` array becomes ``(B, 1, ...)``."""
+    if isinstance(value, np.ndarray) and value.ndim == 1:
+        return value.reshape((-1,) + (1,) * (ndim - 1))
+    return value
 
 
 # ----------------------------------------------------------------------------- naming

@@ -114,6 +114,7 @@ class Job:
     cell: int
     params: dict[str, Any]
     runs: list[int]
+    rows: list[dict[str, float]] | None = None  # per-row param values (animat/row_params.py); runs may repeat
 
 
 def plan_jobs(scenario, batch: int | None = None) -> list[Job]:

@@ -53,7 +53,7 @@ def run_job(doc: Document, job: Job, out: Path, progress=None, holder: dict | No
 
     rd = RunDir(out)
     scenario = validate(doc).cell(job.params)
-    sim = Simulation(scenario, np.array(job.runs))
+    sim = Simulation(scenario, np.array(job.runs), job.rows)
     ckpt = rd.checkpoint(job)
     if ckpt.exists():
         state = Checkpoint.load(ckpt)

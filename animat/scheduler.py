@@ -39,6 +39,7 @@ from .metrics import Recorder, TrialEnd
 from .module import BuildContext, StepContext
 from .preload import apply as apply_loaded
 from .preload import states
+from .row_params import module_rows, with_rows
 from .rundir import Checkpoint
 from .seeds import RunStreams
 
@@ -65,13 +66,21 @@ class Phase:
 
 
 class Simulation:
-    """A built scenario for a batch of runs (global run indices ``runs``)."""
+    """A built scenario for a batch of runs (global run indices ``runs``).
 
-    def __init__(self, scenario, runs: np.ndarray):
+    ``rows``: one dict per row of param path → value, for params the modules take per row
+    (:mod:`animat.row_params`); ``runs`` may then repeat (several settings on the same seeds), and the
+    records' ``run`` column holds the row's index in the batch instead of its run."""
+
+    def __init__(self, scenario, runs: np.ndarray, rows: list[dict[str, float]] | None = None):
         spec, graph = scenario.spec, scenario.graph
         self.scenario = scenario
         self.runs = np.asarray(runs, dtype=np.int64)
         B = self.B = len(self.runs)
+        if rows is not None and len(rows) != B:
+            raise ValueError(f"{len(rows)} rows of params for a batch of {B} runs")
+        self.labels = self.runs if rows is None else np.arange(B, dtype=np.int64)
+        per_module = module_rows(rows) if rows else {}
         seed = spec.seed
         self.world = scenario.world_cls("world", scenario.world_params)
         self.world.setup(BuildContext(B, seed, self.runs, {}, self.world.dims({}),
@@ -81,7 +90,10 @@ class Simulation:
         # what sensors may see (docs/architecture.md, "The world contract")
         view = self.world.view() if "view" in self.world.capabilities else None
         for name in graph.order:
-            mod = scenario.module_classes[name](name, scenario.module_params[name])
+            params = scenario.module_params[name]
+            if name in per_module:
+                params = with_rows(params, per_module[name])
+            mod = scenario.module_classes[name](name, params)
             mod.setup(BuildContext(B, seed, self.runs, graph.in_shapes[name], graph.dims[name],
                                    RunStreams(seed, self.runs, f"module:{name}"), view))
             if name in preload:  # load: another run's learned state (animat/preload.py)
@@ -301,7 +313,7 @@ class Simulation:
             end_trial(ended, hook_ctx)
         trial = self.trial_in_phase[idx]
         self.recorder.on_trial_end(TrialEnd(
-            idx, self.runs[idx], self.phase, trial, self.steps[idx], self.ret[idx], truncated,
+            idx, self.labels[idx], self.phase, trial, self.steps[idx], self.ret[idx], truncated,
             {e: c[idx] for e, c in self.events.items()}))
         done_in_phase = trial + 1  # trials each ended row has now run in this phase
         self.trial_in_phase[idx] = done_in_phase

@@ -79,6 +79,8 @@ class TuneSpec(_Strict):
                              "seed + 1); it must differ from the confirmation seed")
     packs: int = Field(1, ge=1, description="the tuning seeds in this many batches; the pruner judges a setting "
                        "after each but the last")
+    batch: int = Field(1, ge=1, description="settings evaluated together, as rows of one batch (the space's "
+                       "params must be ones the modules take per row; docs/tuning.md)")
     confirm: ConfirmSpec = Field(default_factory=ConfirmSpec)
     sampler: Literal["tpe", "random"] = "tpe"
     startup: int = Field(10, ge=1, description="random settings before TPE starts modelling")
@@ -92,6 +94,9 @@ class TuneSpec(_Strict):
     def _packs(self) -> TuneSpec:
         if self.packs > self.runs:
             raise ValueError(f"packs ({self.packs}) cannot exceed runs ({self.runs})")
+        if self.batch > 1 and (self.packs > 1 or self.pruner != "none"):
+            raise ValueError(f"batch: {self.batch} evaluates settings together, so none can be pruned alone: "
+                             "give pruner: none and packs: 1")
         if not self.space:
             raise ValueError("space: give at least one param path")
         return self

@@ -8,6 +8,9 @@ setting's last job comes back the driver scores it, tells the study (``study.tel
 for the next setting at once, so no worker waits for the slowest setting. Only the driver
 talks to the study; workers only run jobs.
 
+With ``tune.batch: K`` a flight is K settings asked at once and evaluated as rows of one batch
+(:mod:`animat.tune.pack`); TPE then draws the K of a batch from the same model.
+
 Which settings are drawn: the random sampler draws a trial's params when it is asked, in ask
 order, whatever is finished by then, so with ``sampler: random`` the settings and their
 objectives are the same at any ``--workers`` and on any backend. TPE models the settings told
@@ -28,6 +31,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from .pack import BatchRun
 from .space import distributions
 from .study import Evaluation, SettingRun, others_running, setting_line, used
 from .subject import Plan, Subject
@@ -35,11 +39,12 @@ from .subject import Plan, Subject
 
 @dataclass
 class Flight:
-    """A setting in flight: its study, trial and evaluation, and the jobs of it not yet back."""
+    """A setting in flight (or, with ``tune.batch``, a batch of settings evaluated together): its
+    study, trials and evaluation, and the jobs of it not yet back."""
 
     index: int  # which subject
-    trial: Any
-    run: SettingRun
+    trials: list
+    run: Any  # SettingRun, or BatchRun for several trials
     outstanding: int = 0
     stopped: bool = False  # a job of it came back interrupted
     error: dict | None = None  # a job of it failed
@@ -68,7 +73,8 @@ def run_studies(plan: Plan, subjects: list[Subject], studies: list, outs: list[P
 
     def land(f: Flight) -> None:
         flights.remove(f)
-        tell(plan, subjects[f.index], studies[f.index], outs[f.index], f.trial, f.run.evaluation(), echo)
+        for trial, ev in zip(f.trials, evaluations(f), strict=True):
+            tell(plan, subjects[f.index], studies[f.index], outs[f.index], trial, ev, echo)
 
     def launch() -> list:
         new: list = []
@@ -77,10 +83,17 @@ def run_studies(plan: Plan, subjects: list[Subject], studies: list, outs: list[P
             if not pending:
                 break
             i = min(pending, key=lambda k: used(studies[k]))
-            trial = studies[i].ask(distributions(subjects[i].space))
-            trial.set_user_attr("host", socket.gethostname())
-            trial.set_user_attr("pid", os.getpid())
-            f = Flight(i, trial, SettingRun(plan, subjects[i], dict(trial.params), outs[i], trial))
+            trials = []
+            for _ in range(min(plan.spec.batch, budget - used(studies[i]))):
+                trial = studies[i].ask(distributions(subjects[i].space))
+                trial.set_user_attr("host", socket.gethostname())
+                trial.set_user_attr("pid", os.getpid())
+                trials.append(trial)
+            if plan.spec.batch > 1:
+                run = BatchRun(plan, subjects[i], [dict(t.params) for t in trials], outs[i])
+            else:
+                run = SettingRun(plan, subjects[i], dict(trials[0].params), outs[i], trials[0])
+            f = Flight(i, trials, run)
             flights.append(f)
             tasks = f.run.tasks()
             if tasks:
@@ -110,12 +123,12 @@ def run_studies(plan: Plan, subjects: list[Subject], studies: list, outs: list[P
         backend.run(tasks, lambda trials, ticks: None, holder, then)
     from optuna.trial import TrialState
 
-    for f in list(flights):  # interrupted: failed in the study, queued again with the same params
+    for f in list(flights):  # interrupted: failed in the study, queued again with the same params (in order)
         flights.remove(f)
-        ev = f.run.evaluation()
-        _attrs(f.trial, ev)
-        studies[f.index].tell(f.trial, state=TrialState.FAIL)
-        studies[f.index].enqueue_trial(f.trial.params, user_attrs={"resumes": f.trial.number})
+        for trial, ev in zip(f.trials, evaluations(f), strict=True):
+            _attrs(trial, ev)
+            studies[f.index].tell(trial, state=TrialState.FAIL)
+            studies[f.index].enqueue_trial(trial.params, user_attrs={"resumes": trial.number})
     if holder["interrupt"]:
         return "interrupted"
     while wait and any(others_running(st) for st in studies):  # another process still evaluates settings
@@ -123,6 +136,10 @@ def run_studies(plan: Plan, subjects: list[Subject], studies: list, outs: list[P
             return "interrupted"
         time.sleep(2.0)
     return "complete"
+
+
+def evaluations(f: Flight) -> list[Evaluation]:
+    return f.run.evaluations() if isinstance(f.run, BatchRun) else [f.run.evaluation()]
 
 
 def _attrs(trial, ev: Evaluation) -> None:

@@ -197,6 +197,11 @@ def _check_subject(plan: Plan, s: Subject, tune_doc: Document) -> None:
         elif value not in axes[axis]:
             problems.append(tune_doc.problem(("tune", "objective", "where"), f"{axis}={value!r} is not one of "
                                              f"{s.name}'s sweep values {axes[axis]}"))
+    if spec.batch > 1:
+        from .pack import batch_problems
+
+        problems += [tune_doc.problem(("tune", "batch"), f"{s.name}: {msg}; give batch: 1")
+                     for msg in batch_problems(plan, s)]
     if problems:
         raise ScenarioError(problems)
     for path, r in s.space.items():

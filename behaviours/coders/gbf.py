@@ -62,7 +62,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from animat.behaviours.fuzzy.seed import RulesPath, gbf_parameters, gbf_problems, rule_base
 from animat.behaviours.learner import Learner
 from animat.dsl.schedules import Rate, Schedule
-from animat.module import In, Out, Params, module
+from animat.module import In, Out, Params, module, per_row
 
 LOG2PI = np.log(2 * np.pi)
 
@@ -131,6 +131,7 @@ class GBF(Learner):
     state: ClassVar = ("c", "A", "logit", "alive_", "elig_c", "elig_A", "elig_s", "elig_valid",
                        "stored_phi", "stored_hd", "stored_dA", "has_stored")
     per_trial: ClassVar = ("elig_c", "elig_A", "elig_s", "elig_valid", "has_stored")
+    row_params: ClassVar = ("lr_centre", "lr_shape", "lr_scale", "spring", "spring_range", "init.width")
     example: ClassVar = {"params": {"units": 3, "learning": "reinforcement", "scales": True, "trace": 0.5,
                                     "spring": 0.01, "init": {"spread": 0.3, "width": 0.5}},
                          "inputs": {"x": (2,), "credit": (3,), "error": ()}}
@@ -180,7 +181,8 @@ class GBF(Learner):
             centre = np.broadcast_to(np.asarray(p.init.centre, float), (N,))
             for b in range(B):  # per-run stream: a run starts the same batched or alone
                 self.c[b] = centre + p.init.spread * (2 * self.rng.generator(b).random((M, N)) - 1)
-        widths = np.array(p.widths, float) if p.widths is not None else np.full((M, N), p.init.width)
+        width = per_row(p.init.width, 3)  # one number, or one per row
+        widths = np.array(p.widths, float) if p.widths is not None else np.broadcast_to(width, (B, M, N))
         self.A = np.zeros((B, M, N, N))
         self.A[:, :, np.arange(N), np.arange(N)] = 1.0 / widths
         self.logit = np.zeros((B, M))
@@ -237,15 +239,15 @@ class GBF(Learner):
     def _spring(self) -> np.ndarray:
         p = self.params
         diff = self.c[:, :, None, :] - self.c[:, None, :, :]  # (B, M, M, N): c_i − c_j
-        near = np.exp(-np.einsum("bijn,bijn->bij", diff, diff) / (2 * p.spring_range ** 2))
+        near = np.exp(-np.einsum("bijn,bijn->bij", diff, diff) / (2 * per_row(p.spring_range, 3) ** 2))
         near *= self.alive_[:, :, None] & self.alive_[:, None, :]
-        return p.spring * np.einsum("bij,bijn->bin", near, diff)
+        return per_row(p.spring, 3) * np.einsum("bij,bijn->bin", near, diff)
 
     def _scaled(self, name: str, ctx, arr: np.ndarray) -> np.ndarray:
         """``arr`` (batch first) times the learning rate ``name``, a constant or one value per run."""
         s: Schedule = getattr(self.params, name)
         if s.constant:
-            return s.start * arr
+            return per_row(s.start, arr.ndim) * arr
         rate = np.asarray(self.rate(name, ctx), float)
         return rate.reshape((-1,) + (1,) * (arr.ndim - 1)) * arr
 
@@ -297,7 +299,7 @@ class GBF(Learner):
             self._generate(point, active if "done" not in x else active & ~x["done"])
         f = self.forward(point)
         self._publish(f, point, active)
-        push = self._spring() if p.spring and ctx.learn else None  # at the same centres as the rule
+        push = self._spring() if np.any(p.spring) and ctx.learn else None  # at the same centres as the rule
         if reinforce:
             self.stored_phi[active] = f["phi"][active]
             self.stored_hd[active] = f["hd"][active]
@@ -330,7 +332,8 @@ class GBF(Learner):
         if len(rows):
             slot = free[rows].argmax(axis=1)
             self.c[rows, slot] = point[rows]
-            self.A[rows, slot] = self._eye / self.params.init.width
+            width = self.params.init.width
+            self.A[rows, slot] = self._eye / (width[rows, None, None] if isinstance(width, np.ndarray) else width)
             self.logit[rows, slot] = 0.0
             self.alive_[rows, slot] = True
 

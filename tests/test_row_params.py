@@ -1,0 +1,73 @@
+"""Rows of one batch with their own params (animat/row_params.py): a row computes exactly what a
+batch of its own computes with those values written into the scenario."""
+
+import numpy as np
+import pytest
+
+from animat.dsl.loader import apply_overrides, load_file
+from animat.dsl.validate import validate
+from animat.metrics import per_run
+from animat.row_params import problem
+from animat.scheduler import Simulation
+
+SHORT = ["schedule.phases.0.trials=600", "schedule.phases.1.trials=200", "record=[]", "figures=[]",
+         "expect=[]", "sweep.agent.modules.code.units=[4]", "agent.modules.code.lr_centre.over=600",
+         "agent.modules.code.lr_shape.over=600", "agent.modules.critic.lr.over=600",
+         "agent.modules.out.lr.over=600", "agent.modules.code.scales=true"]
+SETTINGS = [  # a schedule's start (lr_centre, lr_shape, lr_scale, critic, out) and plain floats
+    {"agent.modules.code.lr_centre": 0.004, "agent.modules.code.lr_shape": 0.2, "agent.modules.code.lr_scale": 0.05,
+     "agent.modules.code.spring": 0.3, "agent.modules.code.spring_range": 0.2, "agent.modules.code.init.width": 0.3,
+     "agent.modules.critic.lr": 0.05, "agent.modules.out.lr": 1.5},
+    {"agent.modules.code.lr_centre": 0.001, "agent.modules.code.lr_shape": 0.03, "agent.modules.code.lr_scale": 0.2,
+     "agent.modules.code.spring": 0.0, "agent.modules.code.spring_range": 0.08, "agent.modules.code.init.width": 0.12,
+     "agent.modules.critic.lr": 0.3, "agent.modules.out.lr": 0.4},
+]
+
+
+def _scenario(extra):
+    doc = apply_overrides(load_file("scenarios/ch4_x_task.yaml"), SHORT + ["agent.modules.code.lr_scale=0.05"] + extra)
+    return validate(doc).cell({"agent.modules.code.units": 4})
+
+
+def _written(setting):
+    sets = []
+    for path, value in setting.items():
+        schedule = path.endswith(("lr_centre", "lr_shape", "critic.lr", "out.lr"))
+        sets.append(f"{path}.linear=[{value}, 0.0]" if schedule else f"{path}={value}")
+    return sets
+
+
+def _scores(sim, n):
+    sim.run()
+    return per_run(sim.recorder.table(), sim.scenario, n)["score"]
+
+
+def test_rows_compute_what_their_own_batch_computes():
+    runs = [0, 1]
+    packed = Simulation(_scenario([]), np.array(runs * 2), [s for s in SETTINGS for _ in runs])
+    got = _scores(packed, 4)
+    for k, setting in enumerate(SETTINGS):
+        alone = Simulation(_scenario(_written(setting)), np.array(runs))
+        want = _scores(alone, 2)
+        rows = slice(2 * k, 2 * k + 2)
+        assert got[rows].tolist() == want.tolist()
+        for name in ("code", "critic", "out"):  # what was learned, bit for bit
+            mine, theirs = packed.modules[name].state_dict(), alone.modules[name].state_dict()
+            for key, value in theirs.items():
+                assert np.array_equal(mine[key][rows], value), (name, key)
+    assert not np.allclose(packed.modules["code"].c[0], packed.modules["code"].c[2])  # the settings differ
+
+
+def test_a_param_a_module_cannot_take_per_row_is_named():
+    scenario = _scenario([])
+    types = scenario.module_classes
+    assert problem("agent.modules.code.units", types) == (
+        "'agent.modules.code.units': gbf cannot take one value per row for 'units' (it can for: lr_centre, "
+        "lr_shape, lr_scale, spring, spring_range, init.width)")
+    assert problem("world.grid_points", types).startswith("'world.grid_points' is not a module param")
+    assert problem("agent.modules.code.spring", types) is None
+
+
+def test_rows_must_match_the_batch():
+    with pytest.raises(ValueError, match="3 rows of params for a batch of 2 runs"):
+        Simulation(_scenario([]), np.array([0, 1]), SETTINGS + SETTINGS[:1])
