@@ -32,7 +32,7 @@ import numpy as np
 from pydantic import Field
 
 from animat.behaviours.fuzzy.seed import RuleInit, consequent_problems, consequent_weights
-from animat.module import Module, StepContext
+from animat.module import Module, StepContext, per_row
 
 
 def seed_field(replaces: str, weights: str = "the weights", output: str = "NAME", note: str = "") -> Any:
@@ -65,7 +65,7 @@ class Learner(Module):
     def seed_weights(self, w: np.ndarray, initial: float, exceptions: dict[int, float] | None = None) -> None:
         """``w`` (B, ..., n) gets ``initial`` everywhere, then ``exceptions`` (feature -> weight), then,
         with ``init.rules`` in the params, every rule's consequent (the ``seed_rows`` selected outputs)."""
-        w[:] = initial
+        w[:] = per_row(initial, w.ndim)  # one number, or one per row (a ``row_params`` entry)
         for i, v in (exceptions or {}).items():
             w[..., i] = v
         init = getattr(self.params, "init", None)

@@ -71,3 +71,30 @@ def test_a_param_a_module_cannot_take_per_row_is_named():
 def test_rows_must_match_the_batch():
     with pytest.raises(ValueError, match="3 rows of params for a batch of 2 runs"):
         Simulation(_scenario([]), np.array([0, 1]), SETTINGS + SETTINGS[:1])
+
+
+@pytest.mark.parametrize("file, settings", [
+    ("scenarios/ch5_pole_boxes.yaml", [{"agent.modules.ace.lr": 0.3, "agent.modules.ase.lr": 300.0},
+                                       {"agent.modules.ace.lr": 0.8, "agent.modules.ase.lr": 3000.0}]),
+    ("scenarios/ch5_pole_mlp.yaml", [{"agent.modules.vnet.lr": 0.02, "agent.modules.anet.lr": 0.5,
+                                      "agent.modules.critic.lr": 0.1, "agent.modules.actor.lr": 0.2},
+                                     {"agent.modules.vnet.lr": 0.1, "agent.modules.anet.lr": 0.1,
+                                      "agent.modules.critic.lr": 0.4, "agent.modules.actor.lr": 0.6}]),
+])
+def test_cart_pole_learners_take_their_rates_per_row(file, settings):
+    short = ["schedule.trials=6", "schedule.max_steps=400", "record=[]", "figures=[]", "expect=[]"]
+    packed = Simulation(validate(apply_overrides(load_file(file), short)), np.array([0, 1] * 2),
+                        [s for s in settings for _ in range(2)])
+    packed.run()
+    for k, setting in enumerate(settings):
+        sets = short + [f"{path}={value}" for path, value in setting.items()]
+        alone = Simulation(validate(apply_overrides(load_file(file), sets)), np.array([0, 1]))
+        alone.run()
+        rows = slice(2 * k, 2 * k + 2)
+        for name, module in alone.modules.items():
+            for key, value in module.state_dict().items():
+                assert np.array_equal(packed.modules[name].state_dict()[key][rows], value), (name, key)
+        mine = packed.recorder.table()
+        theirs = alone.recorder.table()
+        keep = np.isin(mine["run"], [2 * k, 2 * k + 1])
+        assert mine["trial_steps"][keep].tolist() == theirs["trial_steps"].tolist()

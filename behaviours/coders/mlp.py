@@ -84,6 +84,7 @@ class MLP(Learner):
         "bias": Out(("units",), doc="hidden biases b"),
     }
     state: ClassVar = ("W", "b", "elig_W", "elig_b", "elig_valid", "stored_x", "stored_dh", "has_stored")
+    row_params: ClassVar = ("lr",)  # used only elementwise: one value per row works alike
     per_trial: ClassVar = ("elig_W", "elig_b", "elig_valid", "has_stored")
     example: ClassVar = {"params": {"units": 3, "lr": 0.5, "trace": 0.5, "init_scale": 1.0},
                          "inputs": {"x": (2,), "credit": (4,), "error": ()}}

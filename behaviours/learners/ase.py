@@ -110,6 +110,7 @@ class ASE(Learner):
         "credit": Out(("n",), doc="c w, c = y (threshold) or push − ½ (logistic): ∂(c w·x)/∂x"),
     }
     state: ClassVar = ("w", "trace", "has_prev")
+    row_params: ClassVar = ("lr",)  # used only elementwise: one value per row works alike
     example: ClassVar = {"params": {"lr": 2.0, "trace": 0.5, "noise": 0.5},
                          "inputs": {"features": (4,), "error": ()}}
 

@@ -53,7 +53,7 @@ class BernoulliActor(Learner):
         "weights": Out(("n",), doc="the weights w"),
     }
     state: ClassVar = ("w", "trace", "has_prev")
-    row_params: ClassVar = ("lr",)  # used only as lr · (B,) arrays
+    row_params: ClassVar = ("lr",)  # used only elementwise: one value per row works alike
     example: ClassVar = {"params": {"lr": 0.3, "trace": 0.5}, "inputs": {"features": (3,), "error": ()}}
 
     def build(self, ctx) -> None:

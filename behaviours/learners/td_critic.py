@@ -75,7 +75,7 @@ class TDCritic(Learner):
         "update_size": Out((), doc="largest |Δv| of the last applied update (inf before the first)", finite=False),
     }
     state: ClassVar = ("w", "trace", "pending", "prev_value", "has_prev", "trials_in_set")
-    row_params: ClassVar = ("lr",)  # used only as lr · (B,) arrays
+    row_params: ClassVar = ("lr", "initial_value")  # elementwise uses only: one value per row works alike
     example: ClassVar = {"params": {"lam": 0.5, "lr": 0.1, "gamma": 0.9},
                          "inputs": {"features": (4,), "reward": (), "done": ()}}
 

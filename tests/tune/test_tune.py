@@ -261,3 +261,35 @@ def test_the_chapter_4_tuning_file_is_valid_with_one_space_for_three_variants():
     assert (plan.tune_seed, plan.confirm_seed, plan.confirm_runs, plan.spec.runs) == (1994, 1993, 10, 4)
     assert subjects[0].narrowing(plan.spec.objective.where) == ["sweep.agent.modules.code.units=[8]"]
     assert subjects[2].narrowing(plan.spec.objective.where) == []  # units: 8 is its fixed value
+
+
+def test_a_batch_of_settings_scores_each_exactly_as_alone(tmp_path):
+    alone = write(tmp_path, name="alone", settings=6, sampler="random", extra="  pruner: none\n")
+    batched = write(tmp_path, name="batched", settings=6, sampler="random",
+                    extra="  pruner: none\n  batch: 4\n")
+    rows = {}
+    for path in (alone, batched):
+        plan, _, outcome = run_tune(path, tmp_path / path.stem)
+        rows[path.stem] = trials_csv(outcome.path / "trials.csv")
+    keys = ("agent.modules.critic.lr", "agent.modules.critic.initial_value", "value")
+    assert [[r[k] for k in keys] for r in rows["batched"]] == [[r[k] for k in keys] for r in rows["alone"]]
+    assert len({r["value"] for r in rows["alone"]}) == 6  # six different settings
+    batches = sorted(d.name for d in (outcome.path / "settings").iterdir())
+    assert len(batches) == 2 and all(b.startswith("batch-") for b in batches)  # 4 settings, then the last 2
+
+
+def test_a_batch_needs_params_the_modules_take_per_row(tmp_path):
+    path = write(tmp_path, extra="  pruner: none\n  batch: 2\n")
+    path.write_text(path.read_text().replace("agent.modules.critic.initial_value: {uniform: [0.0, 1.0]}",
+                                             "agent.modules.critic.lam: {uniform: [0.0, 1.0]}"))
+    with pytest.raises(ScenarioError) as exc:
+        load_plan(str(path), path.read_text(), [], [])
+    (p,) = exc.value.problems
+    assert (p.path, p.line) == ("tune.batch", 27)
+    assert p.message == ("walk: 'agent.modules.critic.lam': td_critic cannot take one value per row for 'lam' "
+                         "(it can for: lr, initial_value); give batch: 1")
+    path.write_text(path.read_text().replace("  pruner: none\n", ""))
+    with pytest.raises(ScenarioError) as exc:
+        load_plan(str(path), path.read_text(), [], [])
+    assert "batch: 2 evaluates settings together, so none can be pruned alone: give pruner: none and packs: 1" \
+        in exc.value.problems[0].message
