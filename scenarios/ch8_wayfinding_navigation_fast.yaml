@@ -118,9 +118,9 @@ schedule:
                        landmarks: {count: 16, clearance: 0.3, spacing: 1.5}, seed: 1, per: run},
               goals: [{at: [2.0, 2.0], radius: 0.3, ends: true}],
               start: {region: [[1.99, 1.99], [2.01, 2.01]], clearance: 0.0}}
-sweep:
-  agent.commands.drive: [by_arbiter.command, by_frames.command, by_routes.command, by_homing.command,
-                         by_oracle.command, local.command, by_wander.command]
+sweep:                            # the three strategies the claims compare (the full file has all seven; a
+  agent.commands.drive: [by_arbiter.command, by_frames.command, local.command]   # cell's numbers do not depend
+                                  # on the other cells: each is its own job on its own streams)
 metrics:
   - {name: success, port: score.success, summary: nanmean, phase: test}
   - {name: path_ratio, port: score.ratio, summary: nanmean, phase: test}
@@ -136,6 +136,8 @@ expect:
   # oracle 1.0, 1.048; the ch. 6 controller alone 0 (0.553 /m); wander 0. Seed 7 (6 tests): arbiter 1.0,
   # 1.057, 0.073 /m; frames 1.0, 1.240; routes 0.167; homing 0; oracle 1.0, 1.056; local 0 (0.448 /m).
   # Seed 11 (8 tests): arbiter 1.0, 1.111, 0.098 /m; frames 1.0, 1.165; routes 0.25; homing 0; local 0.425 /m.
+  # (routes, homing, the oracle and the wander were measured with all seven cells; their claims are the full
+  # file's, a slow test: this file keeps the three cells the claims below compare.)
   - {metric: success, rule: "mean >= 0.75", where: {agent.commands.drive: by_arbiter.command},
      thesis: "the arbiter over three partial models brings the robot home (the issue's goal: 90 %)"}
   - {metric: path_ratio, rule: "mean <= 1.5", where: {agent.commands.drive: by_arbiter.command},
@@ -146,12 +148,6 @@ expect:
   - {metric: collisions_per_m, rule: "ratio <= 0.5", where: {agent.commands.drive: by_arbiter.command},
      versus: {agent.commands.drive: local.command},
      thesis: "no more collisions per metre than the ch. 6 learned controller alone"}
-  - {metric: success, rule: "mean >= 0.75", where: {agent.commands.drive: by_oracle.command},
-     thesis: "the ceiling: the true goal bearing over the same local navigation"}
-  - {metric: success, rule: "mean <= 0.25", where: {agent.commands.drive: by_wander.command},
-     thesis: "the floor: a random wander does not find the goal"}
-  - {metric: success, rule: "mean <= 0.25", where: {agent.commands.drive: by_homing.command},
-     thesis: "path integration alone fails with 0.03 rad/m of drift (ch. 1: it needs a compass)"}
 record:
   - {port: world.pose, every: tick, runs: [0], phase: test}
   - {port: choose.winner, every: tick, runs: [0], phase: test}

@@ -47,7 +47,7 @@ def test_the_fast_scenario_passes_its_claims(fast_run):
 def test_every_strategy_is_tested_from_the_same_excursions(fast_run):
     _, run_dir, _ = fast_run
     t = _tests(run_dir)
-    shortest = t["shortest"].astype(float).reshape(7, -1)  # cells × (runs × tests), the same order in each
+    shortest = t["shortest"].astype(float).reshape(3, -1)  # cells × (runs × tests), the same order in each
     assert np.isfinite(shortest[0]).sum() >= 4
     for cell in shortest[1:]:  # the way home starts at the same place whichever strategy then drives
         np.testing.assert_array_equal(cell, shortest[0])
