@@ -33,6 +33,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/cartpole_throughput.py
 	$(BIN)/python benchmarks/arena_throughput.py
 	$(BIN)/python benchmarks/startup.py
+	$(BIN)/python benchmarks/pruning.py
 
 # animat's pole balancers against SB3's PPO/A2C/DQN on CartPole-v1 (issue 5); needs the extra bench
 # (stable-baselines3, torch==2.13.0 CPU). Options: make bench-sb3 BENCH_ARGS="--seeds 5 --budget 200000"

@@ -49,11 +49,13 @@ def run_job(doc: Document, job: Job, out: Path, progress=None, holder: dict | No
     """Run (or resume) one job in this process; returns ``complete`` or ``interrupted``. A port that
     became NaN or inf raises :class:`~animat.scheduler.NonFiniteError` after the checkpoint of that
     tick is written (``meta/status`` ``failed``, ``meta/failure`` the message)."""
+    from .pruning import pruned
     from .scheduler import NonFiniteError, Simulation
 
     rd = RunDir(out)
-    scenario = validate(doc).cell(job.params)
-    sim = Simulation(scenario, np.array(job.runs), job.rows)
+    whole = validate(doc)
+    scenario = whole.cell(job.params)
+    sim = Simulation(scenario, np.array(job.runs), job.rows, prune=pruned(whole, scenario))
     ckpt = rd.checkpoint(job)
     if ckpt.exists():
         state = Checkpoint.load(ckpt)

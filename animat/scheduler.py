@@ -70,9 +70,11 @@ class Simulation:
 
     ``rows``: one dict per row of param path → value, for params the modules take per row
     (:mod:`animat.row_params`); ``runs`` may then repeat (several settings on the same seeds), and the
-    records' ``run`` column holds the row's index in the batch instead of its run."""
+    records' ``run`` column holds the row's index in the batch instead of its run. ``prune``: modules that
+    do not step, end trials or reset in any phase (a sweep cell's unread ones: :mod:`animat.pruning`)."""
 
-    def __init__(self, scenario, runs: np.ndarray, rows: list[dict[str, float]] | None = None):
+    def __init__(self, scenario, runs: np.ndarray, rows: list[dict[str, float]] | None = None,
+                 prune: frozenset[str] = frozenset()):
         spec, graph = scenario.spec, scenario.graph
         self.scenario = scenario
         self.runs = np.asarray(runs, dtype=np.int64)
@@ -103,7 +105,9 @@ class Simulation:
         # only modules that override a hook are called for it
         from .module import Module
 
-        self._resets = [m.reset for m in self.modules.values() if type(m).reset is not Module.reset]
+        self.pruned = frozenset(prune)
+        self._resets = [m.reset for n, m in self.modules.items()
+                        if type(m).reset is not Module.reset and n not in self.pruned]
         self.ctx = StepContext(True, False, np.zeros(B, bool), np.zeros(B, np.int64), np.zeros(B, np.int64))
         # a module frozen (always, or in some phase) has a context of its own: the same rows and counters,
         # with its learn flag set at each phase start (_sync_contexts)
@@ -132,7 +136,7 @@ class Simulation:
             Phase(p.name, p.trials, p.max_steps or spec.schedule.max_steps, p.learn, p.deterministic,
                   (scenario.phase_world_params[i] if spec.schedule.phases else scenario.world_params),
                   list(spec.schedule.stop) + list(p.stop), frozenset(p.frozen),
-                  {c: parse_ref(t) for c, t in p.commands.items()}, frozenset(p.skip), p.streams)
+                  {c: parse_ref(t) for c, t in p.commands.items()}, frozenset(p.skip) | self.pruned, p.streams)
             for i, p in enumerate(phases)
         ]
         for ph in self.phases:  # a phase's prev() command gets its buffer now: the checkpoint layout is fixed

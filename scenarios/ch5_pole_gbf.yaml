@@ -48,20 +48,20 @@ agent:
       inputs: {x: state.out}
       centres: *corners
       init: {width: 0.25}
-    critic:                     # the ACE of 1983 on the critic's units
+    ace:                        # the ACE of 1983 on the critic's units (named as in ch5_pole_boxes)
       type: td_critic
       inputs: {features: vcode.phi, reward: world.reward, done: world.done}
       gamma: 0.95
       lam: 0.8
       lr: 0.2                   # ours (0.5, the 1983 β, gave 7/10 at width 0.5; 0.2 gave 7/10 too, faster)
       trace_kind: exponential
-    actor:                      # the ASE of 1983 on the actor's units
+    ase:                        # the ASE of 1983 on the actor's units
       type: ase
-      inputs: {features: acode.phi, error: critic.td_error}
+      inputs: {features: acode.phi, error: ace.td_error}
       lr: 1000.0                # α as 1983
       trace: 0.9                # δ as 1983
       noise: 0.1                # ours: α/σ = 10⁴ was best of 10³, 10⁴, 10⁵ (only the ratio matters)
-  commands: {force: actor.push}
+  commands: {force: ase.push}
 schedule:
   trials: 200
   max_steps: 100000
@@ -73,7 +73,7 @@ metrics:
 record:                          # run 0, for the figures
   - {port: acode.centres, runs: [0]}
   - {port: acode.info, runs: [0]}
-  - {port: actor.weights, runs: [0]}
+  - {port: ase.weights, runs: [0]}
 expect:   # measured on seed 1993 (10 runs): every run balanced 100,000 steps, after 8–48 trials (median 14.5)
   - {metric: balanced, rule: "min >= 100000",
      thesis: "small GBF networks learn to balance the pole (thesis ch. 5): in every seed"}
@@ -82,14 +82,14 @@ expect:   # measured on seed 1993 (10 runs): every run balanced 100,000 steps, a
 figures:
   - {kind: learning_curve, metric: trial_steps, log: true, file: balance-time.png,
      title: "GBF actor/critic (16 + 16 units): balance time per trial (mean ± sd over runs)"}
-  - {kind: receptive_fields, centres: acode.centres, info: acode.info, weights: actor.weights, dims: [2, 3],
+  - {kind: receptive_fields, centres: acode.centres, info: acode.info, weights: ase.weights, dims: [2, 3],
      shade: signed, labels: ["θ / 0.2094 rad", "θ̇ / 2.01 rad/s"], file: actor-fields-theta.png,
      title: "actor units on (θ, θ̇): 1-sd fields, shaded and labelled by the ASE weight (red pushes right)"}
-  - {kind: receptive_fields, centres: acode.centres, info: acode.info, weights: actor.weights, dims: [0, 1],
+  - {kind: receptive_fields, centres: acode.centres, info: acode.info, weights: ase.weights, dims: [0, 1],
      shade: signed, labels: ["x / 2.4 m", "ẋ / 1.5 m/s"], file: actor-fields-x.png,
      title: "actor units on (x, ẋ): 1-sd fields, shaded and labelled by the ASE weight (red pushes right)"}
   - {kind: response_map, input: world.state, dims: [2, 3], ranges: [[-0.2094, 0.2094], [-2.0, 2.0]],
-     output: actor.activation, labels: ["θ (rad)", "θ̇ (rad/s)"], file: learned-force.png,
+     output: ase.activation, labels: ["θ (rad)", "θ̇ (rad/s)"], file: learned-force.png,
      title: "the ASE's w·φ over (θ, θ̇) — push right where > 0 — cart at rest at the centre (run 0)"}
 quick:                           # for the tests: 3 runs, a 2,000-step criterion
   runs: 3

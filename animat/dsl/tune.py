@@ -89,6 +89,8 @@ class TuneSpec(_Strict):
                            "inside their ranges): the tuned setting then scores at least as well on the tuning seeds")
     variants: list[str] = Field(default_factory=list, description="scenario files (relative to this file) tuned "
                                 "in its place, each with this space, budget and seeds")
+    set: list[str] = Field(default_factory=list, description="path=value overrides applied to every variant (or "
+                           "the scenario) for tuning and confirmation, as --set: a shorter task, say")
 
     @model_validator(mode="after")
     def _packs(self) -> TuneSpec:

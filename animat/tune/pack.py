@@ -15,27 +15,16 @@ import hashlib
 import json
 import time
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from animat.metrics import per_run, stat
 
 from .study import Evaluation
-from .subject import Plan, Subject
 
-
-def batch_problems(plan: Plan, subject: Subject) -> list[str]:
-    """Why ``subject``'s space cannot be evaluated as rows of one batch (empty when it can)."""
-    from animat.dsl.validate import validate
-    from animat.row_params import problem
-
-    types = validate(subject.doc).module_classes
-    out = [msg for path in subject.space if (msg := problem(path, types))]
-    out += [f"'{path}': a choice of {r.choice} cannot differ between rows (numbers only)"
-            for path, r in subject.space.items() if r.kind == "choice"
-            and not all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in r.choice)]
-    return out
+if TYPE_CHECKING:
+    from .subject import Plan, Subject
 
 
 def batch_dir(out: Path, settings: list[dict[str, Any]]) -> Path:

@@ -122,7 +122,7 @@ def load_plan(file: str, text: str, sets: list[str], variants: list[str]) -> tup
         if not extra - {"name", "about"}:
             raise ScenarioError([doc.problem(("tune",), "a file of only tune: needs variants: [scenario files] "
                                              "(or give --variants)", key=True)])
-        subjects = [_subject(file, text, doc, spec)]
+        subjects = [_subject(file, text, doc, spec, doc)]
     else:
         subjects = []
         problems = []
@@ -133,7 +133,7 @@ def load_plan(file: str, text: str, sets: list[str], variants: list[str]) -> tup
                 problems.append(doc.problem(where, f"cannot read variant '{path}': {exc.strerror}"))
                 continue
             try:
-                subjects.append(_subject(path, vtext, load_text(vtext, path), spec))
+                subjects.append(_subject(path, vtext, load_text(vtext, path), spec, doc))
             except ScenarioError as exc:
                 problems.extend(exc.problems)
         if problems:
@@ -162,13 +162,39 @@ def load_plan(file: str, text: str, sets: list[str], variants: list[str]) -> tup
     return plan, subjects
 
 
-def _subject(file: str, text: str, doc: Document, spec: TuneSpec) -> Subject:
+def _subject(file: str, text: str, doc: Document, spec: TuneSpec, tune_doc: Document) -> Subject:
     from animat.dsl.validate import validate
 
+    if spec.set:  # tune.set: every variant tuned on the same changed task
+        try:
+            doc = apply_overrides(doc, spec.set)
+            validate(doc)
+        except ScenarioError as exc:
+            raise ScenarioError([_override_problem(p, tune_doc, file) for p in exc.problems]) from None
     scenario = validate(doc)  # the variant as written must be valid
     space = applicable(doc.data, spec.space)
     skipped = [p for p in spec.space if p not in space]
     return Subject(scenario.name, file, text, doc, space, skipped)
+
+
+def batch_problems(plan: Plan, subject: Subject) -> list[str]:
+    """Why ``subject``'s space cannot be evaluated as rows of one batch (empty when it can)."""
+    from animat.dsl.validate import validate
+    from animat.row_params import problem
+
+    types = validate(subject.doc).module_classes
+    out = [msg for path in subject.space if (msg := problem(path, types))]
+    out += [f"'{path}': a choice of {r.choice} cannot differ between rows (numbers only)"
+            for path, r in subject.space.items() if r.kind == "choice"
+            and not all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in r.choice)]
+    return out
+
+
+def _override_problem(p: Problem, tune_doc: Document, file: str) -> Problem:
+    """A problem that an entry of ``tune.set`` caused, located at that entry of the tuning file."""
+    if p.file != "--set":
+        return p
+    return tune_doc.problem(("tune", "set", p.line - 1), f"{file}: {p.path}: {p.message}")
 
 
 def _check_subject(plan: Plan, s: Subject, tune_doc: Document) -> None:
@@ -198,8 +224,6 @@ def _check_subject(plan: Plan, s: Subject, tune_doc: Document) -> None:
             problems.append(tune_doc.problem(("tune", "objective", "where"), f"{axis}={value!r} is not one of "
                                              f"{s.name}'s sweep values {axes[axis]}"))
     if spec.batch > 1:
-        from .pack import batch_problems
-
         problems += [tune_doc.problem(("tune", "batch"), f"{s.name}: {msg}; give batch: 1")
                      for msg in batch_problems(plan, s)]
     if problems:

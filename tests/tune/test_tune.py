@@ -293,3 +293,25 @@ def test_a_batch_needs_params_the_modules_take_per_row(tmp_path):
         load_plan(str(path), path.read_text(), [], [])
     assert "batch: 2 evaluates settings together, so none can be pruned alone: give pruner: none and packs: 1" \
         in exc.value.problems[0].message
+
+
+def test_the_chapter_5_tuning_file_tunes_every_learner_on_the_same_short_task():
+    path = Path(__file__).resolve().parents[2] / "scenarios" / "tune" / "ch5_pole.yaml"
+    plan, subjects = load_plan(str(path), path.read_text(), [], [])
+    assert [s.name for s in subjects] == ["ch5-pole-boxes", "ch5-pole-gbf", "ch5-pole-mlp"]
+    assert [sorted(p.split(".")[2] for p in s.space) for s in subjects] == [
+        ["ace", "ase"], ["ace", "acode", "ase", "vcode"], ["actor", "anet", "critic", "vnet"]]
+    for s in subjects:  # tune.set: each variant on 30 trials of at most 2,000 steps, scored the same way
+        schedule = s.doc.data["schedule"]
+        assert (schedule["trials"], schedule["max_steps"], schedule["stop"]) == (30, 2000, [])
+        assert s.doc.data["metrics"] == [{"name": "mean_balance", "column": "trial_steps", "summary": "mean"}]
+    assert (plan.tune_seed, plan.confirm_seed, plan.spec.batch) == (1994, 1983, 20)
+
+
+def test_a_bad_tune_set_entry_is_an_error_at_its_line(tmp_path):
+    path = write(tmp_path, extra="  set:\n    - schedule.trials=30\n    - agent.modules.critic.lam=2.0\n")
+    with pytest.raises(ScenarioError) as exc:
+        load_plan(str(path), path.read_text(), [], [])
+    (p,) = exc.value.problems
+    assert (p.file, p.line, p.path) == (str(path), 28, "tune.set[1]")
+    assert p.message.startswith(f"{path}: agent.modules.critic.lam: Input should be less than or equal to 1")
