@@ -74,7 +74,7 @@ record:                          # run 0, for the figures
   - {port: acode.centres, runs: [0]}
   - {port: acode.info, runs: [0]}
   - {port: ase.weights, runs: [0]}
-expect:   # measured on seed 1993 (10 runs): every run balanced 100,000 steps, after 8–48 trials (median 14.5)
+expect:   # measured on seed 1993 (10 runs): every run balanced 100,000 steps, after 10–53 trials (median 13)
   - {metric: balanced, rule: "min >= 100000",
      thesis: "small GBF networks learn to balance the pole (thesis ch. 5): in every seed"}
   - {metric: trials_to_balance, rule: "median <= 40",
@@ -93,7 +93,7 @@ figures:
      title: "the ASE's w·φ over (θ, θ̇) — push right where > 0 — cart at rest at the centre (run 0)"}
 quick:                           # for the tests: 3 runs, a 2,000-step criterion
   runs: 3
-  expect.0.rule: "min >= 2000"     # every run balances for the shorter criterion (measured: after 8–16 trials)
+  expect.0.rule: "min >= 2000"     # every run balances for the shorter criterion (measured: after 6–10 trials)
   schedule.trials: 30
   schedule.max_steps: 2000
   schedule.stop.0.above: 1999
