@@ -26,6 +26,8 @@ agent:
       learning: reinforcement
       receptive_field: full
       init: {rules: rules/x_task_bars.yaml, centre: 0.5, spread: 0.01, width: 0.2}  # the latter three: without rules
+      # the rates are the hand-tuned ones ch4_x_task.yaml had before issue 13 re-tuned it (README: fuzzy
+      # seeding): the comparison below is seeded against random centres at the same rates
       lr_centre: {linear: [0.003, 0.0], over: 40000}
       lr_shape: {linear: [0.1, 0.0], over: 40000}
       spring: 0.05
