@@ -315,3 +315,39 @@ def test_a_bad_tune_set_entry_is_an_error_at_its_line(tmp_path):
     (p,) = exc.value.problems
     assert (p.file, p.line, p.path) == (str(path), 28, "tune.set[1]")
     assert p.message.startswith(f"{path}: agent.modules.critic.lam: Input should be less than or equal to 1")
+
+
+@pytest.mark.skipif(os.name != "posix", reason="signals")
+def test_an_interrupted_batch_of_settings_resumes_to_the_numbers_of_each_alone(tmp_path):
+    """Ctrl-C in the middle of a batch (tune.batch) exits 130 with the batch's settings queued again in
+    order; --resume finishes the batch from its checkpoint, each setting to the number it has alone."""
+    path = write(tmp_path, trials=1600, settings=4, extra="  pruner: none\n  batch: 2\n")
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "animat.cli.main", "tune", str(path), "--out", str(out), "-q"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 300
+    found = []
+    while time.monotonic() < deadline and not found:  # the first batch is told ...
+        found = [p.parent for p in out.glob("walk/*/trials.csv") if len(p.read_text().splitlines()) == 3]
+        time.sleep(0.1)
+    (run_dir,) = found
+    time.sleep(0.3)  # ... and the second is running
+    proc.send_signal(signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 130, stderr
+    states = [t.state.name for t in _study_trials(run_dir, "walk")]
+    assert states == ["COMPLETE"] * 2 + ["FAIL"] * 2 + ["WAITING"] * 2, states
+    (batch,) = [d for d in (run_dir / "settings").iterdir() if not (d / "parts").exists()]
+    assert list((batch / "checkpoints").iterdir())  # the interrupted batch left its checkpoint
+
+    r = subprocess.run([sys.executable, "-m", "animat.cli.main", "tune", "--resume", str(run_dir), "-q"],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    trials = _study_trials(run_dir, "walk")
+    assert [t.state.name for t in trials] == ["COMPLETE"] * 2 + ["FAIL"] * 2 + ["COMPLETE"] * 2
+    assert [t.params for t in trials[4:]] == [t.params for t in trials[2:4]]  # the same batch, in order
+    assert (batch / "parts").exists()  # finished where it stopped, not started again elsewhere
+    plan, subjects = load_plan(str(path), path.read_text(), [], [])
+    for t in trials[4:]:
+        alone = evaluate_setting(plan, subjects[0], t.params, tmp_path / "alone", {"interrupt": False, "sim": None})
+        assert alone.value == t.value
