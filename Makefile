@@ -34,6 +34,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/arena_throughput.py
 	$(BIN)/python benchmarks/startup.py
 	$(BIN)/python benchmarks/pruning.py
+	$(BIN)/python benchmarks/sweep_rows.py
 
 # animat's pole balancers against SB3's PPO/A2C/DQN on CartPole-v1 (issue 5); needs the extra bench
 # (stable-baselines3, torch==2.13.0 CPU). Options: make bench-sb3 BENCH_ARGS="--seeds 5 --budget 200000"

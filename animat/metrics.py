@@ -87,8 +87,10 @@ class Recorder:
     It reads the trial-end records (:class:`TrialEnd`) the scheduler hands it, and the ports that
     metrics and records name through ``ports`` (``"module.port"`` -> the ``(B, ...)`` output array)."""
 
-    def __init__(self, scenario, runs: np.ndarray, ports: Callable[[str], np.ndarray]):
+    def __init__(self, scenario, runs: np.ndarray, ports: Callable[[str], np.ndarray],
+                 labels: np.ndarray | None = None):
         self.runs = runs
+        self.labels = runs if labels is None else labels  # what the run column holds (a row's index, in a merged job)
         self._port = ports
         spec = scenario.spec
         self.events = list(scenario.world_cls.events)
@@ -165,7 +167,7 @@ class Recorder:
                 return
             rows, trial, steps = rows[ok], trial[ok], steps[ok]
         p = self.probes[port]
-        p["run"].append(self.runs[rows])
+        p["run"].append(self.labels[rows])
         p["phase"].append(np.full(len(rows), phase))
         p["trial"].append(np.array(trial, copy=True))
         p["step"].append(np.array(steps, copy=True))

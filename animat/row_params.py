@@ -77,3 +77,51 @@ def _put(model: BaseModel, keys: list[str], arr: np.ndarray) -> BaseModel:
     else:
         new = arr
     return model.model_copy(update={head: new})
+
+
+# ----------------------------------------------------------------------------- sweep cells as rows
+
+GROUP_ROWS = 1024  # rows of one merged job at most, unless a batch size is given
+
+
+def groupable(scenario) -> bool:
+    """Whether the cells of ``scenario``'s sweep may run as rows of shared jobs: every axis is a param its
+    module takes per row, every value a number, and no figure rebuilds the agent from a job's checkpoint."""
+    axes = scenario.spec.sweep
+    if not axes or len(scenario.cells) < 2:
+        return False
+    if any(problem(path, scenario.module_classes) for path in axes):
+        return False
+    if any(isinstance(v, bool) or not isinstance(v, (int, float)) for values in axes.values() for v in values):
+        return False
+    return not any(getattr(f, "source", "") == "run_dir" for f in scenario.figures)
+
+
+def group_jobs(scenario, jobs: list, limit: int | None = None) -> list:
+    """``jobs`` with consecutive jobs of different cells merged into one, up to ``limit`` rows (default
+    :data:`GROUP_ROWS`), when the sweep is :func:`groupable`: each merged job lists its ``members`` (the
+    planned jobs, whose parts it writes) and gives every row its cell's values in ``rows``."""
+    from .rundir import Job
+
+    if not jobs or not groupable(scenario):
+        return jobs
+    limit = limit or GROUP_ROWS
+    axes = list(scenario.spec.sweep)
+    out, members = [], []
+
+    def flush() -> None:
+        if len(members) == 1:
+            out.append(members[0])
+        elif members:
+            first = members[0]
+            rows = [{a: float(m.params[a]) for a in axes} for m in members for _ in m.runs]
+            out.append(Job(first.index, first.cell, first.params, [r for m in members for r in m.runs], rows,
+                           members=list(members)))
+        members.clear()
+
+    for job in jobs:
+        if members and sum(len(m.runs) for m in members) + len(job.runs) > limit:
+            flush()
+        members.append(job)
+    flush()
+    return out

@@ -115,6 +115,7 @@ class Job:
     params: dict[str, Any]
     runs: list[int]
     rows: list[dict[str, float]] | None = None  # per-row param values (animat/row_params.py); runs may repeat
+    members: list[Job] | None = None  # a merged job: the planned jobs (sweep cells) whose rows it runs
 
 
 def plan_jobs(scenario, batch: int | None = None) -> list[Job]:
@@ -263,6 +264,8 @@ class RunDir:
     figures = property(lambda self: self.path / "figures")
 
     def checkpoint(self, job: Job | int) -> Path:
+        if isinstance(job, Job) and job.members:  # a merged job's own (its members have none until it ends)
+            return self.path / CHECKPOINTS / f"group-{job.index:04d}.npz"
         return self.path / CHECKPOINTS / f"job-{_index(job):04d}.npz"
 
     def part(self, job: Job | int) -> Path:

@@ -30,6 +30,7 @@ import yaml
 from .dsl.loader import Document
 from .dsl.validate import Scenario, validate
 from .metrics import _eq, check, merge_tables, per_run, stats
+from .row_params import group_jobs
 from .rundir import (  # noqa: F401 - Job, plan_jobs, load_npz, atomic_write: this module's API before rundir
     Checkpoint,
     Job,
@@ -73,7 +74,10 @@ def run_job(doc: Document, job: Job, out: Path, progress=None, holder: dict | No
     try:
         state.save(ckpt)
         if finished:
-            Part.save(rd.part(job), sim.recorder.table(), sim.recorder.probe_arrays())
+            for member, (table, probes) in _split(job, sim.recorder.table(), sim.recorder.probe_arrays()):
+                Part.save(rd.part(member), table, probes)
+            if job.members:  # each member's own checkpoint (a figure or `animat replay` reads one run's state)
+                _member_checkpoints(rd, job, state)
     except OSError as exc:
         if exc.errno not in WRITE_ERRORS:
             raise
@@ -81,6 +85,53 @@ def run_job(doc: Document, job: Job, out: Path, progress=None, holder: dict | No
     if sim.failure:  # the backend records the job as failed (summary.json: failures)
         raise NonFiniteError(sim.failure)
     return status
+
+
+def _split(job: Job, table: dict, probes: dict) -> list[tuple[Job, tuple[dict, dict]]]:
+    """A job's rows, or a merged job's rows per member: its rows' labels turned back into run indices, sorted
+    as a job of its own sorts them."""
+    if not job.members:
+        return [(job, (table, probes))]
+    out, start = [], 0
+    for m in job.members:
+        rows = (start, start + len(m.runs), np.array(m.runs))
+        t = _rows_of(table, rows)
+        order = np.lexsort((t["trial"], t["phase"], t["run"]))
+        p: dict[str, np.ndarray] = {}
+        for port in {k.rsplit("/", 1)[0] for k in probes}:
+            cols = _rows_of({k[len(port) + 1:]: v for k, v in probes.items() if k.rsplit("/", 1)[0] == port}, rows)
+            by = np.lexsort((cols["step"], cols["trial"], cols["phase"], cols["run"]))
+            p.update({f"{port}/{k}": v[by] for k, v in cols.items()})
+        out.append((m, ({k: v[order] for k, v in t.items()}, p)))
+        start += len(m.runs)
+    return out
+
+
+def _rows_of(cols: dict[str, np.ndarray], rows: tuple[int, int, np.ndarray]) -> dict[str, np.ndarray]:
+    """The records of the rows ``start..stop`` of a merged job, their ``run`` the runs ``runs`` again."""
+    start, stop, runs = rows
+    label = cols["run"]
+    keep = (label >= start) & (label < stop)
+    sel = {k: v[keep] for k, v in cols.items()}
+    sel["run"] = runs[label[keep] - start]
+    return sel
+
+
+def _member_checkpoints(rd: RunDir, job: Job, state: Checkpoint) -> None:
+    """The finished state of each member of a merged job, rows sliced out, as a job of its own would leave it."""
+    batch, start = len(job.runs), 0
+    for m in job.members:
+        rows = np.arange(start, start + len(m.runs))
+        picked = {}
+        for k, v in state.arrays.items():
+            if k.startswith("rec/") or k.startswith("meta/") or "/rng/" in k:
+                continue  # records are in the parts; streams are not a finished run's state
+            v = np.asarray(v)
+            picked[k] = v[rows] if v.ndim and v.shape[0] == batch else v
+        ck = Checkpoint(picked)
+        ck.set_meta("complete", m.runs, m.cell)
+        ck.save(rd.checkpoint(m))
+        start += len(m.runs)
 
 
 def _job_rows(out: Path, job: Job) -> tuple[dict | None, dict, bool]:
@@ -163,13 +214,21 @@ def run_scenario(scenario: Scenario, source: dict, out: Path, workers: int | Non
             atomic_write(rd.scenario_yaml, yaml.safe_dump(scenario.resolved(), sort_keys=False, allow_unicode=True))
             if not rd.source_yaml.exists():
                 atomic_write(rd.source_yaml, source["text"])
-            meta = {"file": source["file"], "sets": source.get("sets", []), "quick": source.get("quick", False),
-                    "batch": batch}
-            atomic_write(rd.run_json, json.dumps(meta, indent=2))
             jobs = plan_jobs(scenario, batch)
-            todo = [j for j in jobs if not rd.part(j).exists()]
+            # a sweep over rates: cells share jobs, as rows (animat/row_params.py), still as many jobs as workers;
+            # a resumed run groups them as it first did (run.json's merge), so each group finds its checkpoint
+            rows = _previous(rd).get("merge") or batch or scenario.spec.schedule.batch or _share(jobs, workers)
+            meta = {"file": source["file"], "sets": source.get("sets", []), "quick": source.get("quick", False),
+                    "batch": batch, "merge": rows}
+            atomic_write(rd.run_json, json.dumps(meta, indent=2))
+            merged = [g for g in group_jobs(scenario, jobs, rows)
+                      if not all(rd.part(m).exists() for m in (g.members or [g]))]
             t0 = time.perf_counter()
-            status, failures = run_jobs(scenario, todo, out, workers=workers, show=progress, backend=backend)
+            status, failures = run_jobs(scenario, merged, out, workers=workers, show=progress, backend=backend)
+            for job in merged:  # a merged job that failed failed for every cell it ran
+                for m in job.members or ():
+                    if job.index in failures:
+                        failures[m.index] = failures[job.index]
             unwritable = [f["error"] for f in failures.values() if f.get("error", "").startswith("RunDirError: ")]
             if unwritable:  # a job could not write its checkpoint or part: the run directory's problem
                 raise RunDirError(unwritable[0][len("RunDirError: "):])
@@ -179,6 +238,26 @@ def run_scenario(scenario: Scenario, source: dict, out: Path, workers: int | Non
         if exc.errno not in WRITE_ERRORS:
             raise
         raise RunDirError(_unwritable(exc, out)) from None
+
+
+def _previous(rd: RunDir) -> dict:
+    """run.json as a run into this directory left it (empty for a new one)."""
+    try:
+        meta = json.loads(rd.run_json.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return {}
+    return meta if isinstance(meta, dict) and isinstance(meta.get("merge", 0), int) else {}
+
+
+def _share(jobs: list[Job], workers: int | None) -> int:
+    """Rows per merged job: the jobs' rows spread over the workers, at most GROUP_ROWS a job."""
+    from .parallel import default_workers
+    from .row_params import GROUP_ROWS
+
+    if not jobs:
+        return GROUP_ROWS
+    rows = sum(len(j.runs) for j in jobs)
+    return min(GROUP_ROWS, max(max(len(j.runs) for j in jobs), math.ceil(rows / (workers or default_workers()))))
 
 
 def _unwritable(exc: OSError, out: Path) -> str:

@@ -142,7 +142,7 @@ class Simulation:
         for ph in self.phases:  # a phase's prev() command gets its buffer now: the checkpoint layout is fixed
             for ref in ph.commands.values():
                 self.port_array(ref)
-        self.recorder = Recorder(scenario, self.runs, self.port_array_scalar)
+        self.recorder = Recorder(scenario, self.runs, self.port_array_scalar, self.labels)
         self._stop_source = {c.name: c.source for c in scenario.metric_columns()}
         self.phase = 0
         self.in_phase = False

@@ -98,3 +98,44 @@ def test_cart_pole_learners_take_their_rates_per_row(file, settings):
         theirs = alone.recorder.table()
         keep = np.isin(mine["run"], [2 * k, 2 * k + 1])
         assert mine["trial_steps"][keep].tolist() == theirs["trial_steps"].tolist()
+
+
+def _run(sets, batch, tmp, record=False):
+    from animat.dsl import load_scenario
+    from animat.runs import new_run_dir, run_scenario
+
+    extra = ["record=[{port: critic.weights, runs: [0, 2], every: trial}]"] if record else []
+    scenario = load_scenario("scenarios/ch2_random_walk_single.yaml", sets + extra)
+    out = new_run_dir(scenario, tmp)
+    outcome = run_scenario(scenario, {"file": "x", "text": ""}, out, workers=1, batch=batch, progress=False,
+                           figures=False)
+    return out, outcome
+
+
+def test_a_sweep_over_rates_runs_its_cells_as_rows_with_the_numbers_of_separate_jobs(tmp_path):
+    from animat.dsl import load_scenario
+    from animat.row_params import group_jobs
+    from animat.rundir import load_npz, plan_jobs
+
+    sets = ["runs=3", "sweep.agent.modules.critic.lam=[0.0, 0.6]", "sweep.agent.modules.critic.lr=[0.05, 0.2]"]
+    merged_dir, merged = _run(sets, None, tmp_path / "merged", record=True)
+    apart_dir, apart = _run(sets, 3, tmp_path / "apart", record=True)  # --batch 3: one job per cell
+    assert (merged_dir / "metrics.csv").read_bytes() == (apart_dir / "metrics.csv").read_bytes()
+    a, b = load_npz(merged_dir / "probes.npz"), load_npz(apart_dir / "probes.npz")
+    assert set(a) == set(b) and all(np.array_equal(a[k], b[k]) for k in a)
+    assert merged.summary["cells"] == apart.summary["cells"]
+    scenario = load_scenario("scenarios/ch2_random_walk_single.yaml", sets)
+    groups = group_jobs(scenario, plan_jobs(scenario), 1024)
+    assert len(groups) == 1 and [m.cell for m in groups[0].members] == [0, 1, 2, 3]
+    assert sorted(p.name for p in (merged_dir / "checkpoints").iterdir()) == [
+        "group-0000.npz", "job-0000.npz", "job-0001.npz", "job-0002.npz", "job-0003.npz"]
+
+
+def test_a_sweep_over_other_params_keeps_one_job_per_cell():
+    from animat.dsl import load_scenario
+    from animat.row_params import group_jobs
+    from animat.rundir import plan_jobs
+
+    scenario = load_scenario("scenarios/ch3_initial_value_sweep.yaml")  # world.rewards.hazard is an axis
+    jobs = plan_jobs(scenario)
+    assert group_jobs(scenario, jobs, 1024) == jobs

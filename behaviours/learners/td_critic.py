@@ -38,7 +38,7 @@ from pydantic import Field
 from animat.behaviours.fuzzy.seed import RuleInit
 from animat.behaviours.learner import Learner, seed_field
 from animat.dsl.schedules import Rate
-from animat.module import In, Out, Params, module
+from animat.module import In, Out, Params, module, per_row
 
 
 class TDCriticParams(Params):
@@ -75,7 +75,7 @@ class TDCritic(Learner):
         "update_size": Out((), doc="largest |Δv| of the last applied update (inf before the first)", finite=False),
     }
     state: ClassVar = ("w", "trace", "pending", "prev_value", "has_prev", "trials_in_set")
-    row_params: ClassVar = ("lr", "initial_value")  # elementwise uses only: one value per row works alike
+    row_params: ClassVar = ("lr", "initial_value", "lam")  # elementwise uses only: one value per row works alike
     example: ClassVar = {"params": {"lam": 0.5, "lr": 0.1, "gamma": 0.9},
                          "inputs": {"features": (4,), "reward": (), "done": ()}}
 
@@ -90,8 +90,10 @@ class TDCritic(Learner):
         self.has_prev = np.zeros(B, bool)
         self.trials_in_set = np.zeros(B, np.int64)
         self.out["update_size"][:] = np.inf  # nothing applied yet: no stop criterion may fire
-        self._decay = p.gamma * p.lam if p.trace_kind == "accumulating" else p.lam
-        self._gain = 1.0 if p.trace_kind == "accumulating" else 1.0 - p.lam
+        lam = per_row(p.lam, 2)  # one number, or one per row: (B, 1) against the (B, n) traces
+        self._decay = p.gamma * lam if p.trace_kind == "accumulating" else lam
+        self._gain = 1.0 if p.trace_kind == "accumulating" else 1.0 - lam
+        self._plain = p.trace_kind == "accumulating"  # ē += φ (a gain of 1: 1.0 · φ is φ to the bit)
         # scratch buffers, so that a tick allocates (almost) nothing
         self._dw = np.zeros((B, n))
         self._v, self._delta = np.zeros(B), np.zeros(B)
@@ -140,11 +142,11 @@ class TDCritic(Learner):
         grow = active if done is None else np.greater(active, done, out=self._grow)
         if every and not ending:
             self.trace *= self._decay
-            self.trace += phi if self._gain == 1.0 else self._gain * phi
+            self.trace += phi if self._plain else self._gain * phi
         else:
             rows = grow[:, None]
             np.multiply(self.trace, self._decay, out=self.trace, where=rows)
-            np.add(self.trace, phi if self._gain == 1.0 else self._gain * phi, out=self.trace, where=rows)
+            np.add(self.trace, phi if self._plain else self._gain * phi, out=self.trace, where=rows)
         if ending:
             np.copyto(self.trace, 0.0, where=(active & done)[:, None])
         if every:

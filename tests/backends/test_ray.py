@@ -53,9 +53,12 @@ def test_ray_pool_and_one_process_give_the_same_bytes(tmp_path, testkit, local_r
     assert on_ray.status == pooled.status == alone.status == "complete"
     assert len(csv(alone).splitlines()) == 1 + 4 * 3 * 100  # 4 cells × 3 runs × 100 trials
     assert csv(on_ray) == csv(pooled) == csv(alone)
-    # the driver wrote every job's checkpoint and part into the one run directory
+    # the driver wrote every job's checkpoint and part into the one run directory (the cells, a sweep over a
+    # rate, ran as rows of merged jobs: each merged job's checkpoint is a group-*.npz beside its cells' own)
     assert sorted(p.name for p in (on_ray.path / "parts").iterdir()) == [f"job-000{i}.npz" for i in range(4)]
-    assert sorted(p.name for p in (on_ray.path / "checkpoints").iterdir()) == [f"job-000{i}.npz" for i in range(4)]
+    names = sorted(p.name for p in (on_ray.path / "checkpoints").iterdir())
+    assert [n for n in names if n.startswith("job-")] == [f"job-000{i}.npz" for i in range(4)]
+    assert all(n.startswith("group-") for n in names if not n.startswith("job-"))
 
 
 def test_a_job_that_raises_on_ray_is_a_failed_cell(tmp_path, testkit, local_ray):

@@ -281,13 +281,13 @@ def test_a_batch_of_settings_scores_each_exactly_as_alone(tmp_path):
 def test_a_batch_needs_params_the_modules_take_per_row(tmp_path):
     path = write(tmp_path, extra="  pruner: none\n  batch: 2\n")
     path.write_text(path.read_text().replace("agent.modules.critic.initial_value: {uniform: [0.0, 1.0]}",
-                                             "agent.modules.critic.lam: {uniform: [0.0, 1.0]}"))
+                                             "world.states: {int: [5, 7]}"))
     with pytest.raises(ScenarioError) as exc:
         load_plan(str(path), path.read_text(), [], [])
     (p,) = exc.value.problems
     assert (p.path, p.line) == ("tune.batch", 27)
-    assert p.message == ("walk: 'agent.modules.critic.lam': td_critic cannot take one value per row for 'lam' "
-                         "(it can for: lr, initial_value); give batch: 1")
+    assert p.message == ("walk: 'world.states' is not a module param (agent.modules.NAME.PARAM): it cannot differ "
+                         "between rows; give batch: 1")
     path.write_text(path.read_text().replace("  pruner: none\n", ""))
     with pytest.raises(ScenarioError) as exc:
         load_plan(str(path), path.read_text(), [], [])
