@@ -15,9 +15,10 @@ import argparse
 import tempfile
 from pathlib import Path
 
+from ratios import cpu, ratio_line
+
 from animat.dsl import load_scenario
 from animat.runs import new_run_dir, run_scenario
-from ratios import cpu, ratio_line
 
 FILE = Path(__file__).resolve().parent.parent / "scenarios" / "ch2_random_walk_single.yaml"
 
