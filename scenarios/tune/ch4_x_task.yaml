@@ -18,7 +18,7 @@ tune:
   objective: {metric: score, summary: mean, direction: maximize, where: {agent.modules.code.units: 8}}
   settings: 100        # per variant
   runs: 4              # tuning seeds per setting (seed 1994, runs 0-3)
-  batch: 20            # settings evaluated together, 80 rows of one batch: about 8x cheaper per setting
+  batch: 20            # settings evaluated together, 80 rows of one batch: about 10x cheaper per setting
   pruner: none
   startup: 20          # the first batch is random (with the file's own setting as its first), then TPE
   confirm: {runs: 10, seed: 1993}
