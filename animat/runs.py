@@ -217,7 +217,9 @@ def run_scenario(scenario: Scenario, source: dict, out: Path, workers: int | Non
             jobs = plan_jobs(scenario, batch)
             # a sweep over rates: cells share jobs, as rows (animat/row_params.py), still as many jobs as workers;
             # a resumed run groups them as it first did (run.json's merge), so each group finds its checkpoint
-            rows = _previous(rd).get("merge") or batch or scenario.spec.schedule.batch or _share(jobs, workers)
+            previous = _previous(rd)  # a run from before cells were merged resumes with one job per cell
+            rows = (previous.get("merge") or 1) if previous else (batch or scenario.spec.schedule.batch
+                                                                  or _share(jobs, workers))
             meta = {"file": source["file"], "sets": source.get("sets", []), "quick": source.get("quick", False),
                     "batch": batch, "merge": rows}
             atomic_write(rd.run_json, json.dumps(meta, indent=2))
