@@ -52,10 +52,22 @@ def reads(scenario) -> set[str]:
     return seen
 
 
+def _may_change_reads(axis: str) -> bool:
+    """Whether a sweep axis can change what is read: a command, a module's inputs (or the module itself),
+    a phase, a metric, a record or a stop criterion. A rate or a world param cannot."""
+    parts = axis.split(".")
+    if parts[0] in ("schedule", "metrics", "record"):
+        return True
+    if parts[:2] == ["agent", "commands"]:
+        return True
+    return parts[:2] == ["agent", "modules"] and (len(parts) <= 3 or parts[3] in ("inputs", "type"))
+
+
 def pruned(scenario, cell) -> frozenset[str]:
     """The modules of sweep cell ``cell`` (a :meth:`Scenario.cell`) that another cell of ``scenario``
-    reads and this one does not (none without a sweep)."""
-    if not scenario.cells:
+    reads and this one does not (none without a sweep, or when no axis can change what is read: then
+    no cell is validated again)."""
+    if not scenario.cells or not any(_may_change_reads(a) for a in scenario.spec.sweep):
         return frozenset()
     anywhere: set[str] = set()
     for params in scenario.cells:

@@ -42,3 +42,11 @@ def test_a_pruned_cell_computes_the_same_numbers(whole, cell):
             assert np.array_equal(lean.modules[name].state_dict()[key], value), (name, key)
     for key, value in full.world.state_dict().items():  # the robots ended where they ended
         assert np.array_equal(lean.world.state_dict()[key], value), key
+
+
+def test_a_sweep_over_rates_prunes_nothing_and_validates_no_cell(monkeypatch):
+    whole = load_scenario("scenarios/ch2_random_walk_single.yaml")
+    cell = whole.cell(whole.cells[5])
+    built = []
+    monkeypatch.setattr(type(whole), "cell", lambda self, params: built.append(params))
+    assert pruned(whole, cell) == frozenset() and built == []  # lam and lr cannot change what is read

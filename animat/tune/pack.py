@@ -11,8 +11,6 @@ from its checkpoints (its settings are queued again in the same order, so the ha
 
 from __future__ import annotations
 
-import hashlib
-import json
 import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -21,15 +19,10 @@ import numpy as np
 
 from animat.metrics import per_run, stat
 
-from .study import Evaluation
+from .study import Evaluation, cells_mean, setting_dir
 
 if TYPE_CHECKING:
     from .subject import Plan, Subject
-
-
-def batch_dir(out: Path, settings: list[dict[str, Any]]) -> Path:
-    key = hashlib.sha1(json.dumps(settings, sort_keys=True).encode()).hexdigest()[:12]
-    return Path(out) / "settings" / f"batch-{key}"
 
 
 class BatchRun:
@@ -44,7 +37,7 @@ class BatchRun:
         self.plan, self.settings = plan, settings
         doc = subject.document(settings[0], plan.tune_seed, spec.runs, spec.objective.where, bare=True)
         self.scenario = validate(doc)
-        self.where = batch_dir(out, settings)
+        self.where = setting_dir(out, settings, prefix="batch-")
         runs = list(range(spec.runs))
         rows = [{p: float(s[p]) for p in subject.space} for s in settings for _ in runs]
         cells = self.scenario.cells or [{}]
@@ -78,10 +71,7 @@ class BatchRun:
         for job in self.jobs:
             table, _ = Part.load(RunDir(self.where).part(job))
             per_cell.append(per_run(table, self.scenario, k * r)[spec.objective.metric])
-        table = np.vstack(per_cell)  # (cells, K·runs): a sweep's cells averaged run by run
-        counts = (~np.isnan(table)).sum(axis=0)
-        with np.errstate(invalid="ignore"):
-            rows = np.where(counts > 0, np.nansum(table, axis=0) / np.maximum(counts, 1), np.nan)
+        rows = cells_mean(np.vstack(per_cell))  # (cells, K·runs): a sweep's cells averaged run by run
         self.values = [stat(v, spec.objective.summary) for v in rows.reshape(k, r)]
         self.status = "complete"
 

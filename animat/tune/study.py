@@ -72,9 +72,18 @@ def _storage(url: str):
             time.sleep(0.5 * (attempt + 1))
 
 
-def setting_dir(out: Path, setting: dict[str, Any]) -> Path:
+def setting_dir(out: Path, setting: dict[str, Any] | list[dict[str, Any]], prefix: str = "") -> Path:
+    """Where a setting (or, with ``prefix="batch-"``, a batch of settings) keeps its jobs' files."""
     key = hashlib.sha1(json.dumps(setting, sort_keys=True).encode()).hexdigest()[:12]
-    return Path(out) / "settings" / key
+    return Path(out) / "settings" / f"{prefix}{key}"
+
+
+def cells_mean(table: np.ndarray) -> np.ndarray:
+    """Per run, the mean over a sweep's cells (rows of ``table``) of the values that are not NaN (NaN for a
+    run no cell has a value of yet)."""
+    counts = (~np.isnan(table)).sum(axis=0)
+    with np.errstate(invalid="ignore"):
+        return np.where(counts > 0, np.nansum(table, axis=0) / np.maximum(counts, 1), np.nan)
 
 
 def run_values(summary: dict, metric: str) -> np.ndarray:
@@ -87,10 +96,7 @@ def run_values(summary: dict, metric: str) -> np.ndarray:
         rows = [values(c["metrics"]) for c in summary["cells"] if c["metrics"]]
         if not rows:
             return np.array([])
-        table = np.vstack(rows)
-        counts = (~np.isnan(table)).sum(axis=0)
-        with np.errstate(invalid="ignore"):  # a run no pack has reached yet stays NaN
-            return np.where(counts > 0, np.nansum(table, axis=0) / np.maximum(counts, 1), np.nan)
+        return cells_mean(np.vstack(rows))  # a run no pack has reached yet stays NaN
     return values(summary["metrics"])
 
 

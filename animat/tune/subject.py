@@ -177,7 +177,7 @@ def _subject(file: str, text: str, doc: Document, spec: TuneSpec, tune_doc: Docu
     return Subject(scenario.name, file, text, doc, space, skipped)
 
 
-def batch_problems(plan: Plan, subject: Subject) -> list[str]:
+def batch_problems(subject: Subject) -> list[str]:
     """Why ``subject``'s space cannot be evaluated as rows of one batch (empty when it can)."""
     from animat.dsl.validate import validate
     from animat.row_params import problem
@@ -225,7 +225,7 @@ def _check_subject(plan: Plan, s: Subject, tune_doc: Document) -> None:
                                              f"{s.name}'s sweep values {axes[axis]}"))
     if spec.batch > 1:
         problems += [tune_doc.problem(("tune", "batch"), f"{s.name}: {msg}; give batch: 1")
-                     for msg in batch_problems(plan, s)]
+                     for msg in batch_problems(s)]
     if problems:
         raise ScenarioError(problems)
     for path, r in s.space.items():
