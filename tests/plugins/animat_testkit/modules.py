@@ -44,7 +44,11 @@ class Pass(Module):
             name, at, *rest = alarm.split(":")
             self.alarm = (getattr(signal, name), int(at))
             if rest:
-                Path(rest[0], f"{os.getpid()}.pid").write_text(str(os.getpid()))
+                # written whole, then renamed: a worker SIGKILLed mid-write (its parent died) or
+                # rewriting its file for its next job never leaves an empty file for the test to read
+                tmp = Path(rest[0], f"{os.getpid()}.tmp")
+                tmp.write_text(str(os.getpid()))
+                os.replace(tmp, Path(rest[0], f"{os.getpid()}.pid"))
                 if len(rest) > 1:
                     self.wait_for = (Path(rest[0]), int(rest[1]))
 
