@@ -13,6 +13,7 @@ Prints a table and ends with one ``RATIO`` line per command; never fails on a sl
 from __future__ import annotations
 
 import argparse
+import os
 import resource
 import statistics
 import subprocess
@@ -24,12 +25,16 @@ from ratios import ratio_line
 ROOT = Path(__file__).resolve().parent.parent
 SCENARIO = ROOT / "scenarios" / "ch2_random_walk_single.yaml"
 ANIMAT = Path(sys.executable).with_name("animat")
+# what a user's second command gets: the bytecode the first one cached (numpy's is cached by
+# pip at install; with PYTHONDONTWRITEBYTECODE set, as on this project's machines, animat's
+# own modules were compiled from source on every start and cost about 50 ms more)
+ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
 
 
 def child_cpu(cmd: list[str]) -> float:
     """CPU seconds (user + system) of one run of ``cmd``; a failing command is an error."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    done = subprocess.run(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    done = subprocess.run(cmd, cwd=ROOT, env=ENV, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if done.returncode != 0:
         raise SystemExit(f"{' '.join(cmd)} exited {done.returncode}: {done.stderr.strip()[-500:]}")

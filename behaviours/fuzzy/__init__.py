@@ -8,7 +8,20 @@ parameters of a ``gbf`` coder and of the linear layer that reads it;
 documented in ``docs/fuzzy-rules.md``.
 """
 
-from .evaluator import evaluate, firing_strengths
-from .rules import RuleBase, RuleError, load_rules, load_rules_text
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+# imported on first use: a learner's params name the seeding (``.seed``) at import, and
+# validating a file without rules should not build the rule file's pydantic models
+_WHERE = {"evaluate": ".evaluator", "firing_strengths": ".evaluator", "RuleBase": ".rules",
+          "RuleError": ".rules", "load_rules": ".rules", "load_rules_text": ".rules"}
 
 __all__ = ["RuleBase", "RuleError", "evaluate", "firing_strengths", "load_rules", "load_rules_text"]
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _WHERE:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return getattr(importlib.import_module(_WHERE[name], __name__), name)

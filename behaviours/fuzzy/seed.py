@@ -27,12 +27,13 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import numpy as np
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationInfo, model_validator
 
-from .rules import RuleBase, load_rules
+if TYPE_CHECKING:
+    from .rules import RuleBase
 
 _CACHE: dict[str, tuple[tuple[int, int], RuleBase]] = {}
 
@@ -43,6 +44,8 @@ def rule_base(path: str) -> RuleBase:
     stamp = (st.st_mtime_ns, st.st_size)
     hit = _CACHE.get(path)
     if hit is None or hit[0] != stamp:
+        from .rules import load_rules  # a file without rules does not pay for the rule parser
+
         hit = (stamp, load_rules(path))
         _CACHE[path] = hit
     return hit[1]
