@@ -105,18 +105,21 @@ class TDCritic(Learner):
                 if not 0 <= i < n] + super().check(dims)
 
     def _predict(self, phi: np.ndarray, done: np.ndarray | None) -> np.ndarray:
-        """V = v·φ (or the fixed baseline), and 0 at a terminal state."""
+        """V = v·φ (or the fixed baseline), and 0 at a terminal state (``done``: None when no row is)."""
         if self.params.baseline is not None:
             self._v[:] = self.params.baseline
         else:
             np.einsum("bi,bi->b", self.w, phi, out=self._v)
-        if done is not None and done.any():
-            np.copyto(self._v, 0.0, where=done)
+        if done is not None:
+            self._v[done] = 0.0
         return self._v
 
     def step(self, x, ctx):
         phi, r, done = x["features"], x["reward"], x.get("done")
         p, out, active = self.params, self.out, ctx.active
+        ending = done is not None and bool(done.any())
+        if not ending:
+            done = None  # no terminal row: nothing below needs the mask
         v = self._predict(phi, done)  # V(t|t+1): the weights of time t
         live = np.logical_and(active, self.has_prev, out=self._live)
         delta = np.multiply(v, p.gamma, out=self._delta)
@@ -138,17 +141,18 @@ class TDCritic(Learner):
             else:
                 self.pending += self._dw
         # ē(t+1) = φ(t+1) + γλ ē(t)   (eq. 2.3.10); a terminal state leaves no trace
-        ending = done is not None and bool(done.any())
-        grow = active if done is None else np.greater(active, done, out=self._grow)
-        if every and not ending:
+        if every:  # every row grows; a terminal row's trace is then cleared, as if it had not grown
             self.trace *= self._decay
             self.trace += phi if self._plain else self._gain * phi
+            if ending:
+                self.trace[done] = 0.0
         else:
+            grow = active if done is None else np.greater(active, done, out=self._grow)
             rows = grow[:, None]
             np.multiply(self.trace, self._decay, out=self.trace, where=rows)
             np.add(self.trace, phi if self._plain else self._gain * phi, out=self.trace, where=rows)
-        if ending:
-            np.copyto(self.trace, 0.0, where=(active & done)[:, None])
+            if ending:
+                self.trace[active & done] = 0.0
         if every:
             self.prev_value[...] = v
             self.has_prev[...] = True
