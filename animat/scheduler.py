@@ -248,7 +248,7 @@ class Simulation:
         ended, advance = np.zeros(self.B, bool), np.zeros(self.B, bool)
         cut = world.out.get("truncated")  # a world's own time limit (Gymnasium's truncated)
         check_at = self.ticks + GUARD_EVERY
-        while active.any():
+        while np.count_nonzero(active):  # count_nonzero: a C call, where .any() goes through Python
             for step, x, c in plan:
                 step(x, c)
             for dst, src in prev_pairs:
@@ -260,7 +260,7 @@ class Simulation:
             if cut is not None:
                 ended |= cut
             ended &= active
-            if ended.any():
+            if np.count_nonzero(ended):
                 self._end_trials(ended, ph)
                 np.greater(active, ended, out=advance)  # active and not ended
             else:

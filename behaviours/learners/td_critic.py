@@ -117,7 +117,7 @@ class TDCritic(Learner):
     def step(self, x, ctx):
         phi, r, done = x["features"], x["reward"], x.get("done")
         p, out, active = self.params, self.out, ctx.active
-        ending = done is not None and bool(done.any())
+        ending = done is not None and np.count_nonzero(done) > 0
         if not ending:
             done = None  # no terminal row: nothing below needs the mask
         v = self._predict(phi, done)  # V(t|t+1): the weights of time t
@@ -126,7 +126,7 @@ class TDCritic(Learner):
         delta += r
         delta -= self.prev_value  # e_TD(t+1) = r(t+1) + γV(t|t+1) − V(t|t)   (eq. 2.3.8)
         delta *= live
-        every = bool(active.all())  # then plain in-place operations: where= costs several times more
+        every = np.count_nonzero(active) == len(active)  # then plain in-place operations: where= costs several times more
         if every:
             out["td_error"][...] = delta
         else:
