@@ -113,7 +113,7 @@ class RangeFinder(Module):
         np.multiply(trig, R, out=self._ends[:, :, 1])
         self._ends += pose[:, None, :2]
         read, ends = self._read, self._ends
-        rows = np.flatnonzero(active)
+        rows = active.nonzero()[0]
         cast_rows = getattr(view, "raycast_rows", None)  # every ray of every row at once, where the view can
         if cast_rows is not None:
             read[rows] = R * cast_rows(rows, pose[rows, :2], ends[rows])

@@ -213,7 +213,7 @@ class CartPole(World):
         thetaacc = theta_acc(sign_v)  # first with N_c > 0
         n_c = normal(thetaacc)
         flipped = n_c < 0.0
-        if flipped.any():
+        if np.count_nonzero(flipped):
             thetaacc = np.where(flipped, theta_acc(-sign_v), thetaacc)
             n_c = normal(thetaacc)
         sgn = np.sign(n_c * x_dot)

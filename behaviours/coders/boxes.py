@@ -46,7 +46,7 @@ def set_onehot(code: np.ndarray, index: np.ndarray, new: np.ndarray, active: np.
     is cleared and the new one set, so the cost does not grow with M. Rows outside ``active``
     keep their code. A negative ``new`` index gives the zero vector.
     """
-    rows = np.flatnonzero(active)
+    rows = active.nonzero()[0]
     old = index[rows]
     keep = old >= 0
     code[rows[keep], old[keep]] = 0.0

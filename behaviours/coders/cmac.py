@@ -187,7 +187,7 @@ class CMAC(Module):
             idx += self._base
         else:
             idx[:] = tile_hash(self._tiling, c, p.hash_size)
-        rows = np.flatnonzero(active)
+        rows = active.nonzero()[0]
         code = out["out"]
         code[rows[:, None], out["active"][rows]] = 0.0  # the row's only non-zeros were its old tiles
         flat = (rows[:, None] * self._size + idx[rows]).ravel()

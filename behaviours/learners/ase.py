@@ -160,7 +160,7 @@ class ASE(Learner):
             c = push - 0.5  # pole.c: e[box] += (1 − LAMBDAw)(y − 0.5), y ∈ {0, 1}
         # e ← δ e + (1 − δ) c x(t) on the active rows (eq. 3)
         rows = active[:, None]
-        if active.all():  # plain in-place operations: where= costs several times more
+        if np.count_nonzero(active) == len(active):  # plain in-place operations: where= costs several times more
             self.trace *= p.trace
             self.trace += ((1.0 - p.trace) * c)[:, None] * x_t
             out["action"][...], out["push"][...], out["activation"][...] = y, push, self._s

@@ -147,7 +147,7 @@ class GaussianActor(Learner):
         """W += α_μ (e − b) ē_μ,  S += α_σ (e − b) ē_σ, in the active rows that acted last tick."""
         p = self.params
         live = np.logical_and(ctx.active, self.has_prev, out=self._live)
-        if not live.any():
+        if not np.count_nonzero(live):
             return
         err = np.subtract(e, p.bias, out=self._err)  # e − b
         err *= live  # rows that are inactive or start a trial learn nothing
@@ -156,7 +156,7 @@ class GaussianActor(Learner):
         if p.sigma.learn:
             np.multiply(self.trace_sigma, (self.rate("lr_sigma", ctx) * err)[:, None, None], out=self._dw)
             self.s += self._dw
-            if live.all():  # a plain clip: where= costs several times more
+            if np.count_nonzero(live) == len(live):  # a plain clip: where= costs several times more
                 np.clip(self.s, p.sigma.min, p.sigma.max, out=self.s)
             else:
                 np.clip(self.s, p.sigma.min, p.sigma.max, out=self.s, where=live[:, None, None])
@@ -176,7 +176,7 @@ class GaussianActor(Learner):
             np.multiply(self.rng.normal(p.actions, mask=active), sig, out=y)  # rows outside active draw nothing
             y += mu
         rows = active[:, None]
-        every = bool(active.all())  # then plain in-place operations: where= costs several times more
+        every = np.count_nonzero(active) == len(active)  # then plain in-place operations: where= costs several times more
         if every:
             out["mu"][...], out["sigma"][...], out["action"][...] = mu, sig, y
         else:

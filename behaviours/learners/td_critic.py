@@ -167,7 +167,7 @@ class TDCritic(Learner):
         p = self.params
         if p.update == "step" or not ctx.learn:
             return
-        idx = np.flatnonzero(mask)
+        idx = mask.nonzero()[0]
         if p.update == "set":
             self.trials_in_set[idx] += 1
             idx = idx[self.trials_in_set[idx] >= p.set_size]
