@@ -176,7 +176,7 @@ class GaussianActor(Learner):
             np.multiply(self.rng.normal(p.actions, mask=active), sig, out=y)  # rows outside active draw nothing
             y += mu
         rows = active[:, None]
-        every = np.count_nonzero(active) == len(active)  # then plain in-place operations: where= costs several times more
+        every = np.count_nonzero(active) == len(active)  # then plain in-place operations (where= costs more)
         if every:
             out["mu"][...], out["sigma"][...], out["action"][...] = mu, sig, y
         else:

@@ -90,77 +90,52 @@ class TDCritic(Learner):
         self.has_prev = np.zeros(B, bool)
         self.trials_in_set = np.zeros(B, np.int64)
         self.out["update_size"][:] = np.inf  # nothing applied yet: no stop criterion may fire
-        lam = per_row(p.lam, 2)  # one number, or one per row: (B, 1) against the (B, n) traces
-        self._decay = p.gamma * lam if p.trace_kind == "accumulating" else lam
-        self._gain = 1.0 if p.trace_kind == "accumulating" else 1.0 - lam
-        self._plain = p.trace_kind == "accumulating"  # ē += φ (a gain of 1: 1.0 · φ is φ to the bit)
-        # scratch buffers, so that a tick allocates (almost) nothing
-        self._dw = np.zeros((B, n))
-        self._v, self._delta = np.zeros(B), np.zeros(B)
-        self._live, self._grow = np.zeros(B, bool), np.zeros(B, bool)
+        # numba's import and the kernels' cached machine code only once a critic is built (not to validate)
+        from . import td_critic_kernels as kernels
+
+        self._kernels = kernels
+        lam = np.broadcast_to(per_row(p.lam, 2), (B, 1))[:, 0]  # one number, or one per row
+        accumulating = p.trace_kind == "accumulating"
+        self._decay = np.ascontiguousarray(p.gamma * lam if accumulating else lam, dtype=np.float64)
+        self._gain = np.ascontiguousarray(1.0 - lam if not accumulating else np.ones(B))
+        self._plain = accumulating  # ē += φ (a gain of 1: 1.0 · φ is φ to the bit)
+        # scratch buffers, so that a tick allocates nothing
+        self._v, self._lr = np.zeros(B), np.zeros(B)
+        self._never = np.zeros(B, bool)  # ``done`` when nothing is connected to it
 
     def check(self, dims):
         n = dims["n"]
         return [f"initial_values: feature {i} is outside 0..{n - 1}" for i in self.params.initial_values
                 if not 0 <= i < n] + super().check(dims)
 
-    def _predict(self, phi: np.ndarray, done: np.ndarray | None) -> np.ndarray:
-        """V = v·φ (or the fixed baseline), and 0 at a terminal state (``done``: None when no row is)."""
+    def _predict(self, phi: np.ndarray) -> np.ndarray:
+        """V = v·φ (or the fixed baseline); the kernels set it to 0 at a terminal state."""
         if self.params.baseline is not None:
             self._v[:] = self.params.baseline
         else:
             np.einsum("bi,bi->b", self.w, phi, out=self._v)
-        if done is not None:
-            self._v[done] = 0.0
         return self._v
 
     def step(self, x, ctx):
-        phi, r, done = x["features"], x["reward"], x.get("done")
-        p, out, active = self.params, self.out, ctx.active
-        ending = done is not None and np.count_nonzero(done) > 0
-        if not ending:
-            done = None  # no terminal row: nothing below needs the mask
-        v = self._predict(phi, done)  # V(t|t+1): the weights of time t
-        live = np.logical_and(active, self.has_prev, out=self._live)
-        delta = np.multiply(v, p.gamma, out=self._delta)
-        delta += r
-        delta -= self.prev_value  # e_TD(t+1) = r(t+1) + γV(t|t+1) − V(t|t)   (eq. 2.3.8)
-        delta *= live
-        every = np.count_nonzero(active) == len(active)  # then plain in-place operations: where= costs several times more
-        if every:
-            out["td_error"][...] = delta
+        phi, done = x["features"], x.get("done")
+        if done is None:
+            done = self._never
+        p, out, k = self.params, self.out, self._kernels
+        v = self._predict(phi)  # V(t|t+1): the weights of time t
+        if not ctx.learn or p.baseline is not None:
+            mode = k.LEARN_NONE
         else:
-            np.copyto(out["td_error"], delta, where=active)
-        if ctx.learn and p.baseline is None:
-            lr = self.rate("lr", ctx)
-            np.multiply(self.trace, (lr * delta)[:, None], out=self._dw)  # Δv = α e_TD ē(t)   (eq. 2.3.11)
-            if p.update == "step":
-                self.w += self._dw
-                np.copyto(out["update_size"], np.abs(self._dw).max(axis=1), where=live)
-                v = self._predict(phi, done)  # V(t+1|t+1) with the new weights
-            else:
-                self.pending += self._dw
-        # ē(t+1) = φ(t+1) + γλ ē(t)   (eq. 2.3.10); a terminal state leaves no trace
-        if every:  # every row grows; a terminal row's trace is then cleared, as if it had not grown
-            self.trace *= self._decay
-            self.trace += phi if self._plain else self._gain * phi
-            if ending:
-                self.trace[done] = 0.0
-        else:
-            grow = active if done is None else np.greater(active, done, out=self._grow)
-            rows = grow[:, None]
-            np.multiply(self.trace, self._decay, out=self.trace, where=rows)
-            np.add(self.trace, phi if self._plain else self._gain * phi, out=self.trace, where=rows)
-            if ending:
-                self.trace[active & done] = 0.0
-        if every:
-            self.prev_value[...] = v
-            self.has_prev[...] = True
-            out["value"][...] = v
-        else:
-            np.copyto(self.prev_value, v, where=active)
-            self.has_prev |= active
-            np.copyto(out["value"], v, where=active)
+            mode = k.LEARN_STEP if p.update == "step" else k.LEARN_DEFER
+            self._lr[...] = self.rate("lr", ctx)
+        # e_TD(t+1) = r(t+1) + γV(t|t+1) − V(t|t) (eq. 2.3.8); Δv = α e_TD ē(t) (eq. 2.3.11)
+        k.td_error_and_update(v, x["reward"], done, ctx.active, self.has_prev, self.prev_value, p.gamma,
+                              self._lr, mode, self.trace, self.w, self.pending, out["td_error"],
+                              out["update_size"])
+        if mode == k.LEARN_STEP:
+            v = self._predict(phi)  # V(t+1|t+1) with the new weights
+        # ē(t+1) = φ(t+1) + γλ ē(t) (eq. 2.3.10); a terminal state leaves no trace
+        k.trace_and_outputs(v, phi, done, ctx.active, self._decay, self._gain, self._plain, self.trace,
+                            self.prev_value, self.has_prev, out["value"])
         return out
 
     def end_trial(self, mask: np.ndarray, ctx) -> None:
