@@ -111,28 +111,17 @@ class Boxes(Module):
 
     def build(self, ctx) -> None:
         p = self.params
-        self._edges = [np.asarray(cuts, dtype=np.float64) for cuts in p.edges]
+        self._cuts = np.asarray([c for cuts in p.edges for c in cuts], dtype=np.float64)
+        self._starts = np.cumsum([0] + [len(cuts) for cuts in p.edges]).astype(np.int64)
         sizes = [len(cuts) + 1 for cuts in p.edges]
-        self._strides = [math.prod(sizes[d + 1:]) for d in range(len(sizes))]
-        self._bounds = None if p.bounds is None or p.clip else np.asarray(p.bounds, dtype=np.float64)
-        B = ctx.batch
-        self._idx = np.zeros(B, np.int64)
-        self._cell = np.zeros(B, np.int64)
-        self._outside = np.zeros(B, bool)
+        self._strides = np.asarray([math.prod(sizes[d + 1:]) for d in range(len(sizes))], dtype=np.int64)
+        self._check_bounds = p.bounds is not None and not p.clip
+        self._bounds = np.asarray(p.bounds if self._check_bounds else np.zeros((len(sizes), 2)), dtype=np.float64)
+        from .boxes_kernels import box_codes  # numba's import only once a coder is built (not to validate)
+
+        self._box_codes = box_codes
 
     def step(self, x, ctx: StepContext):
-        xs = x["x"]
-        idx = self._idx
-        idx[:] = 0
-        for d, cuts in enumerate(self._edges):
-            if len(cuts):
-                # side="right": a value on a cut is in the cell above it
-                self._cell[:] = np.searchsorted(cuts, xs[:, d], side="right")
-                self._cell *= self._strides[d]
-                idx += self._cell
-        if self._bounds is not None:
-            lo, hi = self._bounds[:, 0], self._bounds[:, 1]
-            np.any((xs < lo) | (xs > hi), axis=1, out=self._outside)
-            idx[self._outside] = -1
-        set_onehot(self.out["out"], self.out["index"], idx, ctx.active)
+        self._box_codes(x["x"], self._cuts, self._starts, self._strides, self._bounds, self._check_bounds,
+                        ctx.active, self.out["out"], self.out["index"])
         return self.out

@@ -120,7 +120,10 @@ class ASE(Learner):
         self.seed_weights(self.w, self.params.initial)  # or w·x = the rules' Sugeno output (thesis 4.3)
         self.trace = np.zeros((B, n))
         self.has_prev = np.zeros(B, bool)
-        self._s, self._c = np.zeros(B), np.zeros(B)
+        self._s, self._lr, self._none = np.zeros(B), np.zeros(B), np.zeros(B)
+        from . import ase_kernels  # numba's import only once an ASE is built (not to validate)
+
+        self._kernels = ase_kernels
 
     def check(self, dims):
         p = self.params
@@ -131,8 +134,8 @@ class ASE(Learner):
 
     def _learn(self, error: np.ndarray, ctx) -> None:
         """w ← w + α r̂ e on the active rows that have acted in this trial (eq. 2)."""
-        lr = self.rate("lr", ctx)
-        self.w += ((lr * error) * (ctx.active & self.has_prev))[:, None] * self.trace
+        self._lr[...] = self.rate("lr", ctx)
+        self._kernels.learn(self.w, self.trace, self._lr, error, ctx.active, self.has_prev)
 
     def step(self, x, ctx):
         x_t, out, active, p = x["features"], self.out, ctx.active, self.params
@@ -143,34 +146,17 @@ class ASE(Learner):
             self._learn(x["error"], ctx)
         if not first:
             np.einsum("bi,bi->b", self.w, x_t, out=self._s)  # s = w·x(t) with r̂(t) already applied
-        s = self._s
+        s, prob, draw = self._s, self._none, self._none
         if p.variant == "threshold":
-            if p.noise > 0.0 and not ctx.deterministic:
-                s = s + p.noise * self.rng.normal(1, active)[:, 0]
-            push = (s >= 0.0).astype(float)  # f(s) = +1 if s ≥ 0
-            y = 2.0 * push - 1.0
-            c = y
+            rule = 1 if p.noise > 0.0 and not ctx.deterministic else 0  # f(s + noise), f(s) = +1 if s ≥ 0
+            if rule:
+                draw = self.rng.normal(1, active)[:, 0]
         else:
             prob = 1.0 / (1.0 + np.exp(-np.clip(s, -50.0, 50.0)))  # pole.c's prob_push_right
-            if ctx.deterministic:
-                push = (prob >= 0.5).astype(float)
-            else:
-                push = (self.rng.uniform(1, active)[:, 0] < prob).astype(float)
-            y = 2.0 * push - 1.0
-            c = push - 0.5  # pole.c: e[box] += (1 − LAMBDAw)(y − 0.5), y ∈ {0, 1}
-        # e ← δ e + (1 − δ) c x(t) on the active rows (eq. 3)
-        rows = active[:, None]
-        if np.count_nonzero(active) == len(active):  # plain in-place operations: where= costs several times more
-            self.trace *= p.trace
-            self.trace += ((1.0 - p.trace) * c)[:, None] * x_t
-            out["action"][...], out["push"][...], out["activation"][...] = y, push, self._s
-            np.multiply(c[:, None], self.w, out=out["credit"])
-        else:
-            np.multiply(self.trace, p.trace, out=self.trace, where=rows)
-            np.add(self.trace, ((1.0 - p.trace) * c)[:, None] * x_t, out=self.trace, where=rows)
-            np.copyto(out["action"], y, where=active)
-            np.copyto(out["push"], push, where=active)
-            np.copyto(out["activation"], self._s, where=active)
-            np.copyto(out["credit"], c[:, None] * self.w, where=rows)
-        self.has_prev |= active
+            rule = 3 if ctx.deterministic else 2
+            if rule == 2:
+                draw = self.rng.uniform(1, active)[:, 0]
+        # y, then e ← δ e + (1 − δ) c x(t) (eq. 3) and the outputs, on the active rows
+        self._kernels.act(s, prob, draw, rule, p.noise, p.trace, 1.0 - p.trace, x_t, self.w, active, self.trace,
+                          self.has_prev, out["action"], out["push"], out["activation"], out["credit"])
         return out
