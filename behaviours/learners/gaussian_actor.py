@@ -136,30 +136,21 @@ class GaussianActor(Learner):
         self.trace_sigma = np.zeros((B, A, n))  # ē_σ
         self.has_prev = np.zeros(B, bool)
         # scratch buffers, so that a tick allocates little
-        self._mu, self._sig, self._y = np.zeros((B, A)), np.zeros((B, A)), np.zeros((B, A))
-        self._d, self._g = np.zeros((B, A)), np.zeros((B, A))
+        self._mu, self._sig, self._d = np.zeros((B, A)), np.zeros((B, A)), np.zeros((B, A))
         self._credit = np.zeros((B, n))
-        self._dw = np.zeros((B, A, n))
-        self._err = np.zeros(B)
-        self._live = np.zeros(B, bool)
+        self._lr_mean, self._lr_sigma = np.zeros(B), np.zeros(B)
+        from . import gaussian_actor_kernels  # numba's import only once a unit is built (not to validate)
+
+        self._kernels = gaussian_actor_kernels
 
     def _learn(self, e: np.ndarray, ctx: StepContext) -> None:
         """W += α_μ (e − b) ē_μ,  S += α_σ (e − b) ē_σ, in the active rows that acted last tick."""
         p = self.params
-        live = np.logical_and(ctx.active, self.has_prev, out=self._live)
-        if not np.count_nonzero(live):
-            return
-        err = np.subtract(e, p.bias, out=self._err)  # e − b
-        err *= live  # rows that are inactive or start a trial learn nothing
-        np.multiply(self.trace_mu, (self.rate("lr_mean", ctx) * err)[:, None, None], out=self._dw)
-        self.w += self._dw
+        self._lr_mean[...] = self.rate("lr_mean", ctx)
         if p.sigma.learn:
-            np.multiply(self.trace_sigma, (self.rate("lr_sigma", ctx) * err)[:, None, None], out=self._dw)
-            self.s += self._dw
-            if np.count_nonzero(live) == len(live):  # a plain clip: where= costs several times more
-                np.clip(self.s, p.sigma.min, p.sigma.max, out=self.s)
-            else:
-                np.clip(self.s, p.sigma.min, p.sigma.max, out=self.s, where=live[:, None, None])
+            self._lr_sigma[...] = self.rate("lr_sigma", ctx)
+        self._kernels.learn(self.w, self.s, self.trace_mu, self.trace_sigma, e, p.bias, self._lr_mean,
+                            self._lr_sigma, p.sigma.learn, p.sigma.min, p.sigma.max, ctx.active, self.has_prev)
 
     def step(self, x, ctx):
         phi, p, out, active = x["features"], self.params, self.out, ctx.active
@@ -168,41 +159,16 @@ class GaussianActor(Learner):
         # act with the (new) weights: μ = W φ, σ = clip(S φ)
         mu = np.einsum("ban,bn->ba", self.w, phi, out=self._mu)
         sig = np.einsum("ban,bn->ba", self.s, phi, out=self._sig)
-        np.clip(sig, p.sigma.min, p.sigma.max, out=sig)
-        y = self._y
-        if ctx.deterministic:
-            np.copyto(y, mu)
-        else:
-            np.multiply(self.rng.normal(p.actions, mask=active), sig, out=y)  # rows outside active draw nothing
-            y += mu
-        rows = active[:, None]
-        every = np.count_nonzero(active) == len(active)  # then plain in-place operations (where= costs more)
-        if every:
-            out["mu"][...], out["sigma"][...], out["action"][...] = mu, sig, y
-        else:
-            np.copyto(out["mu"], mu, where=rows)
-            np.copyto(out["sigma"], sig, where=rows)
-            np.copyto(out["action"], y, where=rows)
-        # eligibilities of y(t), accumulated into the traces of the active rows
-        d = np.subtract(y, mu, out=self._d)  # y − μ
-        g = np.multiply(d, d, out=self._g)
-        g -= sig * sig
-        g /= sig  # ((y − μ)² − σ²)/σ
-        cube = active[:, None, None]
-        for trace, coef in ((self.trace_mu, d), (self.trace_sigma, g)):
-            np.multiply(coef[:, :, None], phi[:, None, :], out=self._dw)
-            if every:
-                trace *= p.trace
-                trace += self._dw
-            else:
-                np.multiply(trace, p.trace, out=trace, where=cube)
-                np.add(trace, self._dw, out=trace, where=cube)
+        stochastic = not ctx.deterministic
+        draw = self.rng.normal(p.actions, mask=active) if stochastic else self._d  # rows outside active draw nothing
+        # y = μ + σ·N(0, 1), the outputs, the eligibilities of y accumulated into the traces, d = (y − μ)/σ²
+        self._kernels.act(mu, sig, draw, stochastic, p.sigma.min, p.sigma.max, p.trace, phi, active, self.trace_mu,
+                          self.trace_sigma, self._d, out["mu"], out["sigma"], out["action"])
         # credit = Σ_a W[a, :] (y_a − μ_a)/σ_a²
-        d /= sig * sig
-        if every:
-            np.einsum("ban,ba->bn", self.w, d, out=out["credit"])
+        if np.count_nonzero(active) == len(active):
+            np.einsum("ban,ba->bn", self.w, self._d, out=out["credit"])
         else:
-            np.einsum("ban,ba->bn", self.w, d, out=self._credit)
-            np.copyto(out["credit"], self._credit, where=rows)
+            np.einsum("ban,ba->bn", self.w, self._d, out=self._credit)
+            np.copyto(out["credit"], self._credit, where=active[:, None])
         self.has_prev |= active
         return out
