@@ -62,7 +62,8 @@ class RandomWalk(World):
         self.pos = np.zeros(B, np.int64)
         self.walk = np.zeros(B, np.int64)  # which walk of the training set the trial shows
         self.t = np.zeros(B, np.int64)  # transitions within the trial
-        self._rows = np.arange(B)
+        self._compiled = None
+        self._no_draw, self._no_moves = np.zeros(B, np.int64), np.zeros((B, 1, 1), np.int64)
         self.moves = None
         if p.training_set:
             walks = [[self._draw_walk(self.rng.generator(b)) for _ in range(p.training_set)] for b in range(B)]
@@ -98,25 +99,29 @@ class RandomWalk(World):
                 raise RuntimeError("random walk exceeded max_walk")
 
     def reset(self, mask: np.ndarray) -> None:
-        self.pos[mask] = (self.params.states + 1) // 2
-        self.t[mask] = 0
-        if self.moves is not None:
-            self.walk[mask] = (self.walk[mask] + 1) % self.params.training_set
+        k = self._kernels()
+        k.reset(mask, (self.params.states + 1) // 2, self.params.training_set if self.moves is not None else 0,
+                self.pos, self.t, self.walk)
         self._publish()
 
     def step(self, mask: np.ndarray) -> None:
+        k = self._kernels()
         if self.moves is not None:
-            move = self.moves[self._rows, self.walk, self.t]
+            k.step(self.moves, self._no_draw, True, self.walk, self.t, self.pos, mask)
         else:
-            move = np.where(self.rng.uniform(1, mask)[:, 0] < 0.5, -1, 1)
-        move *= mask
-        self.pos += move
-        self.t += mask
+            drawn = np.where(self.rng.uniform(1, mask)[:, 0] < 0.5, -1, 1)
+            k.step(self._no_moves, drawn, False, self.walk, self.t, self.pos, mask)
         self._publish()
 
     def _publish(self) -> None:
-        pos, out = self.pos, self.out
-        self._state_of.take(pos, out=out["state"])
-        out["position"][:] = pos
-        self._done_of.take(pos, out=out["done"])
-        self._reward_of.take(pos, out=out["reward"])
+        out = self.out
+        self._kernels().publish(self.pos, self._state_of, self._done_of, self._reward_of, out["state"],
+                                out["position"], out["done"], out["reward"])
+
+    def _kernels(self):
+        """The compiled transitions (numba's import on the first tick, not to validate)."""
+        if self._compiled is None:
+            from . import random_walk_kernels
+
+            self._compiled = random_walk_kernels
+        return self._compiled

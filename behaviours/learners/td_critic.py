@@ -142,12 +142,5 @@ class TDCritic(Learner):
         p = self.params
         if p.update == "step" or not ctx.learn:
             return
-        idx = mask.nonzero()[0]
-        if p.update == "set":
-            self.trials_in_set[idx] += 1
-            idx = idx[self.trials_in_set[idx] >= p.set_size]
-            self.trials_in_set[idx] = 0
-        if len(idx):
-            self.out["update_size"][idx] = np.abs(self.pending[idx]).max(axis=1)
-            self.w[idx] += self.pending[idx]
-            self.pending[idx] = 0.0
+        self._kernels.apply_pending(mask, p.set_size if p.update == "set" else 0, self.trials_in_set, self.pending,
+                                    self.w, self.out["update_size"])

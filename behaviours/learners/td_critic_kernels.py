@@ -78,3 +78,29 @@ def trace_and_outputs(v: np.ndarray, phi: np.ndarray, done: np.ndarray, active: 
         prev_value[b] = v[b]
         has_prev[b] = True
         value[b] = v[b]
+
+
+@numba.njit(**_JIT)
+def apply_pending(mask: np.ndarray, per_set: int, trials_in_set: np.ndarray, pending: np.ndarray, w: np.ndarray,
+                  update_size: np.ndarray) -> None:
+    """A trial ended in the rows of ``mask``: with ``per_set`` > 0 count it into the row's set, and where a set
+    (or, with ``per_set`` 0, the trial) is complete, apply the summed Δv: max|Δv| to ``update_size``,
+    w ← w + Δv, pending ← 0."""
+    B, n = w.shape
+    for b in range(B):
+        if not mask[b]:
+            continue
+        if per_set > 0:
+            count = trials_in_set[b] + 1
+            if count < per_set:
+                trials_in_set[b] = count
+                continue
+            trials_in_set[b] = 0
+        big = 0.0
+        for i in range(n):
+            a = abs(pending[b, i])
+            if big == big and (a > big or a != a):  # the max, NaN winning, as numpy's max
+                big = a
+            w[b, i] = w[b, i] + pending[b, i]
+            pending[b, i] = 0.0
+        update_size[b] = big
