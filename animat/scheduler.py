@@ -247,6 +247,9 @@ class Simulation:
         progress, ticks0 = self.progress, self.ticks
         ended, advance = np.zeros(self.B, bool), np.zeros(self.B, bool)
         cut = world.out.get("truncated")  # a world's own time limit (Gymnasium's truncated)
+        from . import scheduler_kernels as k  # numba's import when a run starts (not to validate)
+
+        has_cut, cut = cut is not None, (ended if cut is None else cut)
         check_at = self.ticks + GUARD_EVERY
         while np.count_nonzero(active):  # count_nonzero: a C call, where .any() goes through Python
             for step, x, c in plan:
@@ -255,21 +258,11 @@ class Simulation:
                 np.copyto(dst, src)
             if tick_records:
                 self.recorder.on_tick(self.phase, active, self.trial_in_phase, steps)
-            np.greater_equal(steps, max_steps, out=ended)
-            ended |= done
-            if cut is not None:
-                ended |= cut
-            ended &= active
-            if np.count_nonzero(ended):
+            if k.trial_ends(steps, max_steps, done, cut, has_cut, active, ended):
                 self._end_trials(ended, ph)
-                np.greater(active, ended, out=advance)  # active and not ended
-            else:
-                np.copyto(advance, active)
+            k.advancing(active, ended, advance)
             world.step(advance)
-            steps += advance
-            if learn:
-                ctx.t += advance
-            np.add(ret, reward, out=ret, where=advance)
+            k.count_transition(advance, learn, steps, ctx.t, ret, reward)
             for flag, count in events:
                 count += advance & flag
             self.ticks += 1

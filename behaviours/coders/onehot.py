@@ -31,18 +31,10 @@ class OneHot(Module):
         return {"size": self.params.size}
 
     def build(self, ctx) -> None:
-        n = self.params.size
-        self._table = np.vstack([np.eye(n), np.zeros((1, n))])  # row n: the zero code
-        self._code = np.zeros((ctx.batch, n))
-        self._safe = np.zeros(ctx.batch, np.uint64)
-        self._n = np.uint64(n)
+        from .onehot_kernels import onehot  # numba's import only once a coder is built (not to validate)
+
+        self._onehot = onehot
 
     def step(self, x, ctx):
-        # as unsigned, a negative index is above n too: min(index, n) is the index or the zero row
-        safe = np.minimum(x["index"].view(np.uint64), self._n, out=self._safe)
-        if np.count_nonzero(ctx.active) == len(safe):
-            self._table.take(safe, axis=0, out=self.out["out"])
-        else:
-            self._table.take(safe, axis=0, out=self._code)
-            np.copyto(self.out["out"], self._code, where=ctx.active[:, None])  # inactive rows keep their code
+        self._onehot(x["index"], ctx.active, self.out["out"])  # inactive rows keep their code
         return self.out
