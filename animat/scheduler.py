@@ -142,6 +142,7 @@ class Simulation:
         for ph in self.phases:  # a phase's prev() command gets its buffer now: the checkpoint layout is fixed
             for ref in ph.commands.values():
                 self.port_array(ref)
+        self._ports: dict[str, np.ndarray] = {}
         self.recorder = Recorder(scenario, self.runs, self.port_array_scalar, self.labels)
         self._stop_source = {c.name: c.source for c in scenario.metric_columns()}
         self.phase = 0
@@ -304,7 +305,7 @@ class Simulation:
     def _end_trials(self, ended: np.ndarray, ph: Phase) -> None:
         ctx = self.ctx
         idx = ended.nonzero()[0]
-        truncated = ~self.world.out["done"][idx]
+        truncated = np.logical_not(self.world.out["done"][idx])
         self.truncated[idx] = truncated
         for end_trial, hook_ctx in self._end_trial_hooks:
             end_trial(ended, hook_ctx)
@@ -331,19 +332,24 @@ class Simulation:
         if self.progress is not None:  # trials skipped by a stop criterion count as done
             skipped = int((ph.trials - done_in_phase)[finished].sum())
             self.progress(len(idx) + skipped, 0)
-        if not finished.any():  # the common case: every ended row goes on to its next trial
+        done_now = np.count_nonzero(finished)
+        if not done_now:  # the common case: every ended row goes on to its next trial
             self._reset_rows(ended, idx)
             return
         ctx.active[idx[finished]] = False
-        if not finished.all():
+        if done_now < len(finished):
             rows = idx[~finished]
             cont = np.zeros(self.B, bool)
             cont[rows] = True
             self._reset_rows(cont, rows)
 
     def port_array_scalar(self, text: str) -> np.ndarray:
-        mod, _, port = text.partition(".")
-        return (self.world.out if mod == "world" else self.modules[mod].out)[port]
+        """The output array ``"module.port"`` names (ports are allocated once, at build: kept by name)."""
+        arr = self._ports.get(text)
+        if arr is None:
+            mod, _, port = text.partition(".")
+            arr = self._ports[text] = (self.world.out if mod == "world" else self.modules[mod].out)[port]
+        return arr
 
     def trials_left(self) -> int:
         """An upper bound on the trials still to run (for progress bars)."""
