@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import zlib
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -42,7 +43,8 @@ class RunStreams:
         B = len(self.runs)
         self._buf = {"uniform": np.empty((B, self.CHUNK)), "normal": np.empty((B, self.CHUNK))}
         self._pos = {k: np.full(B, self.CHUNK, dtype=np.int64) for k in self._buf}
-        self._rows = np.arange(B)
+        self._all = np.ones(B, bool)
+        self._kernels = None
 
     def __len__(self) -> int:
         return len(self.gens)
@@ -57,20 +59,24 @@ class RunStreams:
 
     def _draw(self, kind: str, k: int, mask: np.ndarray | None) -> np.ndarray:
         buf, pos = self._buf[kind], self._pos[kind]
-        need = pos + k > self.CHUNK
-        if mask is not None:
-            need &= mask
-        if need.any():
-            for b in np.flatnonzero(need):
+        if self._kernels is None:
+            from . import seeds_kernels  # numba's import on the first draw (not to validate)
+
+            self._kernels = SimpleNamespace(needs_refill=seeds_kernels.needs_refill,  # functions: deep-copyable
+                                            serve=seeds_kernels.serve)
+        has_mask = mask is not None
+        mask = mask if has_mask else self._all
+        if self._kernels.needs_refill(pos, k, self.CHUNK, mask, has_mask):
+            need = (pos + k > self.CHUNK) & mask
+            for b in need.nonzero()[0]:
                 rest = self.CHUNK - pos[b]
                 buf[b, :rest] = buf[b, pos[b]:]
                 g = self.gens[b]
                 fresh = self.CHUNK - rest
                 buf[b, rest:] = g.random(fresh) if kind == "uniform" else g.standard_normal(fresh)
                 pos[b] = 0
-        idx = np.minimum(pos[:, None] + np.arange(k), self.CHUNK - 1)
-        out = buf[self._rows[:, None], idx]
-        pos += k if mask is None else k * mask
+        out = np.empty((len(pos), k))
+        self._kernels.serve(buf, pos, k, self.CHUNK, mask, has_mask, out)
         return out
 
     def restart(self, mask: np.ndarray, phase: int, trials: np.ndarray) -> None:

@@ -23,6 +23,7 @@ Training sets
 
 from __future__ import annotations
 
+from types import SimpleNamespace
 from typing import ClassVar
 
 import numpy as np
@@ -121,7 +122,7 @@ class RandomWalk(World):
     def _kernels(self):
         """The compiled transitions (numba's import on the first tick, not to validate)."""
         if self._compiled is None:
-            from . import random_walk_kernels
+            from . import random_walk_kernels as k
 
-            self._compiled = random_walk_kernels
+            self._compiled = SimpleNamespace(step=k.step, reset=k.reset, publish=k.publish)  # deep-copyable
         return self._compiled

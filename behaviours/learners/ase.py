@@ -68,6 +68,7 @@ Ports
 
 from __future__ import annotations
 
+from types import SimpleNamespace
 from typing import ClassVar, Literal
 
 import numpy as np
@@ -121,9 +122,9 @@ class ASE(Learner):
         self.trace = np.zeros((B, n))
         self.has_prev = np.zeros(B, bool)
         self._s, self._lr, self._none = np.zeros(B), np.zeros(B), np.zeros(B)
-        from . import ase_kernels  # numba's import only once an ASE is built (not to validate)
+        from . import ase_kernels as k  # numba's import only once an ASE is built (not to validate)
 
-        self._kernels = ase_kernels
+        self._kernels = SimpleNamespace(learn=k.learn, act=k.act)  # functions: a module cannot be deep-copied
 
     def check(self, dims):
         p = self.params

@@ -62,6 +62,7 @@ Ports
 
 from __future__ import annotations
 
+from types import SimpleNamespace
 from typing import ClassVar
 
 import numpy as np
@@ -139,9 +140,9 @@ class GaussianActor(Learner):
         self._mu, self._sig, self._d = np.zeros((B, A)), np.zeros((B, A)), np.zeros((B, A))
         self._credit = np.zeros((B, n))
         self._lr_mean, self._lr_sigma = np.zeros(B), np.zeros(B)
-        from . import gaussian_actor_kernels  # numba's import only once a unit is built (not to validate)
+        from . import gaussian_actor_kernels as k  # numba's import only once a unit is built (not to validate)
 
-        self._kernels = gaussian_actor_kernels
+        self._kernels = SimpleNamespace(learn=k.learn, act=k.act)  # functions: a module cannot be deep-copied
 
     def _learn(self, e: np.ndarray, ctx: StepContext) -> None:
         """W += α_μ (e − b) ē_μ,  S += α_σ (e − b) ē_σ, in the active rows that acted last tick."""

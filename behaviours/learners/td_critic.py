@@ -30,6 +30,7 @@ Ports
 
 from __future__ import annotations
 
+from types import SimpleNamespace
 from typing import ClassVar, Literal
 
 import numpy as np
@@ -91,9 +92,12 @@ class TDCritic(Learner):
         self.trials_in_set = np.zeros(B, np.int64)
         self.out["update_size"][:] = np.inf  # nothing applied yet: no stop criterion may fire
         # numba's import and the kernels' cached machine code only once a critic is built (not to validate)
-        from . import td_critic_kernels as kernels
+        from . import td_critic_kernels as k
 
-        self._kernels = kernels
+        # the functions, not the module, so that a critic can still be deep-copied or pickled
+        self._kernels = SimpleNamespace(LEARN_NONE=k.LEARN_NONE, LEARN_STEP=k.LEARN_STEP, LEARN_DEFER=k.LEARN_DEFER,
+                                        td_error_and_update=k.td_error_and_update,
+                                        trace_and_outputs=k.trace_and_outputs, apply_pending=k.apply_pending)
         lam = np.broadcast_to(per_row(p.lam, 2), (B, 1))[:, 0]  # one number, or one per row
         accumulating = p.trace_kind == "accumulating"
         self._decay = np.ascontiguousarray(p.gamma * lam if accumulating else lam, dtype=np.float64)
