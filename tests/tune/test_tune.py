@@ -206,7 +206,9 @@ def _study_trials(out: Path, name: str) -> list:
 def test_an_interrupted_tune_resumes_and_finishes_the_same_setting(tmp_path):
     """Ctrl-C (SIGINT) in the middle of a setting exits 130; --resume re-runs that setting from its
     checkpoints with the same params and reaches the number an uninterrupted evaluation reaches."""
-    path = write(tmp_path, trials=800, settings=3)
+    # a setting must outlast the 0.3 s below, on a fast machine too: 800 trials did until the critic
+    # was compiled, and then finished in about that time (every setting done before the Ctrl-C)
+    path = write(tmp_path, trials=4000, settings=3)
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "animat.cli.main", "tune", str(path), "--out", str(out), "-q"]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
