@@ -116,8 +116,10 @@ def test_exit_2_on_invalid_input_without_traceback(tmp_path):
 
 def test_exit_130_on_sigint_then_resume(tmp_path):
     out = tmp_path / "runs"
+    # 100 runs: about 4 s of work, so that the Ctrl-C a second in still finds it running (10 runs, fine
+    # until the critic was compiled, were done in about a second)
     args = ["run", str(REPEATED), "--out", str(out), "--quiet", "--no-figures", "--workers", "1",
-            "--set", "runs=10", "--set", "sweep.agent.modules.critic.lam=[0.3]", "--set", "expect=[]"]
+            "--set", "runs=100", "--set", "sweep.agent.modules.critic.lam=[0.3]", "--set", "expect=[]"]
     proc = subprocess.Popen([sys.executable, "-m", "animat.cli.main", *args], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
     deadline = time.time() + 60

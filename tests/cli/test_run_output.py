@@ -47,7 +47,7 @@ def _file(tmp_path, text: str, name: str = "s.yaml") -> Path:
 
 def test_ctrl_c_says_interrupted_first_judges_nothing_and_exits_promptly(tmp_path):
     out = tmp_path / "runs"
-    args = ["run", str(REPEATED), "--out", str(out), "--workers", "1", "--set", "runs=10"]
+    args = ["run", str(REPEATED), "--out", str(out), "--workers", "1", "--set", "runs=100"]  # ~20 s uncut
     proc = subprocess.Popen([sys.executable, "-m", "animat.cli.main", *args], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, env={**os.environ, "COLUMNS": "200"})
     deadline = time.time() + 60

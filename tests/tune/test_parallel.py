@@ -88,7 +88,7 @@ def test_ctrl_c_with_two_settings_in_flight_resumes_both(tmp_path):
     """SIGINT while two workers evaluate two settings: exit 130, each one stopped (a setting at its last
     tick may finish instead) failed and queued again with its params; --resume --workers 2 finishes them
     from their checkpoints to the numbers an uninterrupted evaluation gives."""
-    path = write(tmp_path, trials=1500, settings=6, sampler="random")
+    path = write(tmp_path, trials=3000, settings=6, sampler="random")  # ~1.5 s a setting, compiled critic
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "animat.cli.main", "tune", str(path), "--out", str(out), "-q", "--workers", "2"]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)

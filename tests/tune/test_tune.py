@@ -323,7 +323,7 @@ def test_a_bad_tune_set_entry_is_an_error_at_its_line(tmp_path):
 def test_an_interrupted_batch_of_settings_resumes_to_the_numbers_of_each_alone(tmp_path):
     """Ctrl-C in the middle of a batch (tune.batch) exits 130 with the batch's settings queued again in
     order; --resume finishes the batch from its checkpoint, each setting to the number it has alone."""
-    path = write(tmp_path, trials=1600, settings=4, extra="  pruner: none\n  batch: 2\n")
+    path = write(tmp_path, trials=3200, settings=4, extra="  pruner: none\n  batch: 2\n")  # batches outlast 0.3 s
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "animat.cli.main", "tune", str(path), "--out", str(out), "-q"]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
