@@ -122,9 +122,10 @@ class ASE(Learner):
         self.trace = np.zeros((B, n))
         self.has_prev = np.zeros(B, bool)
         self._s, self._lr, self._none = np.zeros(B), np.zeros(B), np.zeros(B)
-        from . import ase_kernels as k  # numba's import only once an ASE is built (not to validate)
+        from .ase_kernels import act  # numba's import only once an ASE is built (not to validate)
+        from .trace_update_kernels import learn
 
-        self._kernels = SimpleNamespace(learn=k.learn, act=k.act)  # functions: a module cannot be deep-copied
+        self._kernels = SimpleNamespace(learn=learn, act=act)  # functions: a module cannot be deep-copied
 
     def check(self, dims):
         p = self.params

@@ -16,18 +16,6 @@ _JIT = {"cache": True, "nogil": True}
 
 
 @numba.njit(**_JIT)
-def learn(w: np.ndarray, trace: np.ndarray, lr: np.ndarray, error: np.ndarray, active: np.ndarray,
-          has_prev: np.ndarray) -> None:
-    """w ← w + (α r̂ · live) e for every row (eq. 2), live = active and acted in this trial."""
-    B, n = w.shape
-    for b in range(B):
-        step = lr[b] * error[b]
-        step = step * (1.0 if active[b] and has_prev[b] else 0.0)
-        for i in range(n):
-            w[b, i] = w[b, i] + step * trace[b, i]
-
-
-@numba.njit(**_JIT)
 def act(s: np.ndarray, prob: np.ndarray, draw: np.ndarray, rule: int, noise: float, keep: float, fresh: float,
         x: np.ndarray, w: np.ndarray, active: np.ndarray, trace: np.ndarray, has_prev: np.ndarray,
         action: np.ndarray, push: np.ndarray, activation: np.ndarray, credit: np.ndarray) -> None:

@@ -19,6 +19,7 @@ Ports
 
 from __future__ import annotations
 
+from types import SimpleNamespace
 from typing import ClassVar
 
 import numpy as np
@@ -62,22 +63,21 @@ class BernoulliActor(Learner):
         self.seed_weights(self.w, self.params.initial)  # or s = w·φ = the rules' Sugeno output (thesis 4.3)
         self.trace = np.zeros((B, n))
         self.has_prev = np.zeros(B, bool)
+        self._lr, self._none = np.zeros(B), np.zeros(B)
+        from .bernoulli_actor_kernels import act  # numba's import only once a unit is built (not to validate)
+        from .trace_update_kernels import learn
+
+        self._kernels = SimpleNamespace(learn=learn, act=act)  # functions: a module cannot be deep-copied
 
     def step(self, x, ctx):
         phi, out, active = x["features"], self.out, ctx.active
         if ctx.learn:
-            lr = self.rate("lr", ctx)
-            self.w += ((lr * x["error"]) * (active & self.has_prev))[:, None] * self.trace
+            self._lr[...] = self.rate("lr", ctx)
+            self._kernels.learn(self.w, self.trace, self._lr, x["error"], active, self.has_prev)
         p = 1.0 / (1.0 + np.exp(-np.einsum("bi,bi->b", self.w, phi)))
-        if ctx.deterministic:
-            y = (p >= 0.5).astype(float)
-        else:
-            y = (self.rng.uniform(1, active)[:, 0] < p).astype(float)
-        grow = active[:, None]
-        np.multiply(self.trace, np.where(active, self.params.trace, 1.0)[:, None], out=self.trace)
-        np.add(self.trace, (y - p)[:, None] * phi, out=self.trace, where=grow)
-        np.copyto(out["action"], y, where=active)
-        np.copyto(out["p"], p, where=active)
-        np.copyto(out["credit"], (y - p)[:, None] * self.w, where=grow)
-        self.has_prev |= active
+        stochastic = not ctx.deterministic
+        draw = self.rng.uniform(1, active)[:, 0] if stochastic else self._none
+        # y ~ Bernoulli(p); ē ← λ ē + (y − p) φ; the outputs and credit (y − p) w, in the active rows
+        self._kernels.act(p, draw, stochastic, self.params.trace, phi, self.w, active, self.trace, self.has_prev,
+                          out["action"], out["p"], out["credit"])
         return out

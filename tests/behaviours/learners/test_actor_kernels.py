@@ -1,12 +1,17 @@
-"""The ASE's and the Gaussian unit's compiled ticks against the same arithmetic in numpy, to the bit
-(what the numbers of chapters 3, 5 and 6 were computed with)."""
+"""The ASE's, the Bernoulli unit's and the Gaussian unit's compiled ticks against the same arithmetic in
+numpy, to the bit (what the numbers of chapters 3 to 6 were computed with)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from animat.behaviours.learners import ase_kernels, gaussian_actor_kernels
+from animat.behaviours.learners import (
+    ase_kernels,
+    bernoulli_actor_kernels,
+    gaussian_actor_kernels,
+    trace_update_kernels,
+)
 
 B, A, N = 300, 2, 29
 
@@ -15,12 +20,12 @@ def masks(rng):
     return rng.uniform(size=B) < 0.8, rng.uniform(size=B) < 0.9
 
 
-def test_ase_learn():
+def test_the_shared_trace_update():
     rng = np.random.default_rng(3)
     w, trace, lr, err = rng.normal(size=(B, N)), rng.normal(size=(B, N)), rng.uniform(size=B), rng.normal(size=B)
     active, has = masks(rng)
     got = w.copy()
-    ase_kernels.learn(got, trace, lr, err, active, has)
+    trace_update_kernels.learn(got, trace, lr, err, active, has)
     assert np.array_equal(got, w + ((lr * err) * (active & has))[:, None] * trace)
 
 
@@ -84,4 +89,20 @@ def test_gaussian_act(stochastic):
         assert np.array_equal(got, want)
     assert np.array_equal(d[active], (dev / (sd * sd))[active])
     for got, value in zip(outs, (mu, sd, y)):
+        assert np.array_equal(got[active], value[active]) and (got[~active] == 9.0).all()
+
+
+@pytest.mark.parametrize("stochastic", [True, False])
+def test_bernoulli_act(stochastic):
+    rng = np.random.default_rng(9)
+    p, draw = rng.uniform(size=B), rng.uniform(size=B)
+    phi, w, trace = rng.normal(size=(B, N)), rng.normal(size=(B, N)), rng.normal(size=(B, N))
+    active, _ = masks(rng)
+    tr, has, outs = trace.copy(), np.zeros(B, bool), [np.full(B, 9.0), np.full(B, 9.0), np.full((B, N), 9.0)]
+    bernoulli_actor_kernels.act(p, draw, stochastic, 0.6, phi, w, active, tr, has, *outs)
+    y = ((draw < p) if stochastic else (p >= 0.5)).astype(float)
+    want = trace * np.where(active, 0.6, 1.0)[:, None]
+    np.add(want, (y - p)[:, None] * phi, out=want, where=active[:, None])
+    assert np.array_equal(tr, want) and np.array_equal(has, active)
+    for got, value in zip(outs, (y, p, (y - p)[:, None] * w)):
         assert np.array_equal(got[active], value[active]) and (got[~active] == 9.0).all()
