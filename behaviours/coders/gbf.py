@@ -54,6 +54,7 @@ Ports
 
 from __future__ import annotations
 
+from types import SimpleNamespace
 from typing import ClassVar, Literal
 
 import numpy as np
@@ -202,6 +203,10 @@ class GBF(Learner):
         self._diag = np.eye(N, dtype=bool)
         self._x = None
         self._publish_params()
+        from . import gbf_kernels  # numba's import only once a coder is built (not to validate)
+
+        # the functions, not the module, so that a coder can still be deep-copied or pickled
+        self._kernels = SimpleNamespace(eligibility=gbf_kernels.eligibility, store=gbf_kernels.store)
 
     # ------------------------------------------------------------------ the units
 
@@ -273,17 +278,10 @@ class GBF(Learner):
             self.A *= np.minimum(1.0, cap / np.maximum(norms, 1e-300))
 
     def _eligibility(self, credit: np.ndarray, rows: np.ndarray) -> None:
-        """ē = λ ē + ∂(credit·φ)/∂θ at the stored point, for ``rows``."""
-        phi = self.stored_phi
-        beta = phi * (credit - np.einsum("bm,bm->b", credit, phi)[:, None])  # (B, M)
-        lam = np.where(rows, self.params.trace, 1.0)
-        r3 = rows[:, None, None]
-        self.elig_c *= lam[:, None, None]
-        np.add(self.elig_c, beta[..., None] * self.stored_hd, out=self.elig_c, where=r3)
-        self.elig_A *= lam[:, None, None, None]
-        np.add(self.elig_A, beta[..., None, None] * self.stored_dA, out=self.elig_A, where=r3[..., None])
-        self.elig_s *= lam[:, None]
-        np.add(self.elig_s, beta, out=self.elig_s, where=rows[:, None])
+        """ē = λ ē + ∂(credit·φ)/∂θ at the stored point, for ``rows``: β = φ (credit − credit·φ)."""
+        mean = np.einsum("bm,bm->b", credit, self.stored_phi)
+        self._kernels.eligibility(self.stored_phi, credit, mean, rows, self.params.trace, self.stored_hd,
+                                  self.stored_dA, self.elig_c, self.elig_A, self.elig_s)
 
     def step(self, x, ctx):
         p, active = self.params, ctx.active
@@ -300,11 +298,11 @@ class GBF(Learner):
         f = self.forward(point)
         self._publish(f, point, active)
         push = self._spring() if np.any(p.spring) and ctx.learn else None  # at the same centres as the rule
-        if reinforce:
-            self.stored_phi[active] = f["phi"][active]
-            self.stored_hd[active] = f["hd"][active]
-            self.stored_dA[active] = self._shape_grad(f)[active] if not self.fixed_shape else 0.0
-            self.has_stored |= active
+        if reinforce:  # the point the next tick's credit judges: φ, H d and ∂ln g/∂A = A⁻ᵀ − (A d) dᵀ
+            shape = 0 if self.fixed_shape else (2 if self.diagonal else 1)
+            inv = np.linalg.inv(self.A) if shape == 1 else self.A
+            self._kernels.store(active, f["phi"], f["hd"], self.A, inv, f["Ad"], f["d"], shape, self.stored_phi,
+                                self.stored_hd, self.stored_dA, self.has_stored)
         elif p.learning != "none" and ctx.learn:
             self._unsupervised(f, active if "done" not in x else active & ~x["done"], ctx)
         if push is not None:
