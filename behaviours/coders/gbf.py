@@ -206,7 +206,14 @@ class GBF(Learner):
         from . import gbf_kernels  # numba's import only once a coder is built (not to validate)
 
         # the functions, not the module, so that a coder can still be deep-copied or pickled
-        self._kernels = SimpleNamespace(eligibility=gbf_kernels.eligibility, store=gbf_kernels.store)
+        self._kernels = SimpleNamespace(**{name: getattr(gbf_kernels, name) for name in (
+            "eligibility", "store", "apply", "clamp_rows", "clamp_diagonal", "spring_exponent", "spring_alive",
+            "spring_step")})
+        self._rates = {name: np.zeros(B) for name in ("lr_centre", "lr_shape", "lr_scale")}
+        per_b = lambda v: np.ascontiguousarray(np.broadcast_to(v, (B, 1, 1))[:, 0, 0], dtype=float)  # noqa: E731
+        self._spring_scale = per_b(2 * per_row(p.spring_range, 3) ** 2)  # 2 r², as the exponent divides by it
+        self._spring_k = per_b(per_row(p.spring, 3))
+        self._near = np.zeros((B, M, M))
 
     # ------------------------------------------------------------------ the units
 
@@ -242,11 +249,13 @@ class GBF(Learner):
         return np.linalg.inv(A).swapaxes(-1, -2) - f["Ad"][..., :, None] * d[..., None, :]
 
     def _spring(self) -> np.ndarray:
-        p = self.params
+        """Σ_j near_ij (c_i − c_j), near_ij = exp(−|c_i − c_j|²/(2 r²)) between living units (κ applied later)."""
+        k = self._kernels
         diff = self.c[:, :, None, :] - self.c[:, None, :, :]  # (B, M, M, N): c_i − c_j
-        near = np.exp(-np.einsum("bijn,bijn->bij", diff, diff) / (2 * per_row(p.spring_range, 3) ** 2))
-        near *= self.alive_[:, :, None] & self.alive_[:, None, :]
-        return per_row(p.spring, 3) * np.einsum("bij,bijn->bin", near, diff)
+        k.spring_exponent(np.einsum("bijn,bijn->bij", diff, diff), self._spring_scale, self._near)
+        near = np.exp(self._near, out=self._near)
+        k.spring_alive(near, self.alive_)
+        return np.einsum("bij,bijn->bin", near, diff)
 
     def _scaled(self, name: str, ctx, arr: np.ndarray) -> np.ndarray:
         """``arr`` (batch first) times the learning rate ``name``, a constant or one value per run."""
@@ -258,24 +267,30 @@ class GBF(Learner):
 
     # ------------------------------------------------------------------ learning
 
+    def _rate_rows(self, name: str, ctx) -> np.ndarray:
+        """The learning rate ``name`` now, one value per row (a constant, a row_params array or a schedule)."""
+        buf = self._rates[name]
+        s: Schedule = getattr(self.params, name)
+        buf[...] = s.start if s.constant else self.rate(name, ctx)
+        return buf
+
     def _apply(self, e: np.ndarray, ctx) -> None:
         """θ += α e ē for the rows where e ≠ 0 (reinforcement)."""
-        self.c += self._scaled("lr_centre", ctx, e[:, None, None] * self.elig_c)
-        if not self.fixed_shape:
-            self.A += self._scaled("lr_shape", ctx, e[:, None, None, None] * self.elig_A)
+        p, shape = self.params, not self.fixed_shape
+        self._kernels.apply(e, self._rate_rows("lr_centre", ctx), self._rate_rows("lr_shape", ctx) if shape else
+                            self._rates["lr_shape"], self._rate_rows("lr_scale", ctx) if p.scales else
+                            self._rates["lr_scale"], shape, p.scales, self.elig_c, self.elig_A, self.elig_s, self.c,
+                            self.A, self.logit)
+        if shape:
             self._clamp()
-        if self.params.scales:
-            self.logit += self._scaled("lr_scale", ctx, e[:, None] * self.elig_s)
 
     def _clamp(self) -> None:
         """Keep every axis of every field at least ``min_width`` wide (|A| rows bounded)."""
         cap = 1.0 / self.params.min_width
         if self.diagonal:
-            a = self.A[:, :, self._diag]
-            self.A[:, :, self._diag] = np.clip(a, -cap, cap)
+            self._kernels.clamp_diagonal(self.A, cap)
         else:
-            norms = np.linalg.norm(self.A, axis=3, keepdims=True)
-            self.A *= np.minimum(1.0, cap / np.maximum(norms, 1e-300))
+            self._kernels.clamp_rows(self.A, np.linalg.norm(self.A, axis=3), cap)
 
     def _eligibility(self, credit: np.ndarray, rows: np.ndarray) -> None:
         """ē = λ ē + ∂(credit·φ)/∂θ at the stored point, for ``rows``: β = φ (credit − credit·φ)."""
@@ -306,7 +321,7 @@ class GBF(Learner):
         elif p.learning != "none" and ctx.learn:
             self._unsupervised(f, active if "done" not in x else active & ~x["done"], ctx)
         if push is not None:
-            self.c += self._scaled("lr_centre", ctx, push * active[:, None, None])
+            self._kernels.spring_step(push, self._spring_k, self._rate_rows("lr_centre", ctx), active, self.c)
         self._publish_params()
         return self.out
 

@@ -57,3 +57,79 @@ def store(active: np.ndarray, phi: np.ndarray, hd: np.ndarray, A: np.ndarray, in
                         grad = 0.0
                     stored_dA[b, m, i, j] = grad
         has_stored[b] = True
+
+
+@numba.njit(**_JIT)
+def apply(e: np.ndarray, rate_c: np.ndarray, rate_A: np.ndarray, rate_s: np.ndarray, shape: bool, scales: bool,
+          elig_c: np.ndarray, elig_A: np.ndarray, elig_s: np.ndarray, c: np.ndarray, A: np.ndarray,
+          logit: np.ndarray) -> None:
+    """θ ← θ + α (e ē) for the centres, the fields (with ``shape``) and the scale logits (with ``scales``)."""
+    B, M, N = c.shape
+    for b in range(B):
+        for m in range(M):
+            for i in range(N):
+                c[b, m, i] = c[b, m, i] + rate_c[b] * (e[b] * elig_c[b, m, i])
+                if shape:
+                    for j in range(N):
+                        A[b, m, i, j] = A[b, m, i, j] + rate_A[b] * (e[b] * elig_A[b, m, i, j])
+            if scales:
+                logit[b, m] = logit[b, m] + rate_s[b] * (e[b] * elig_s[b, m])
+
+
+@numba.njit(**_JIT)
+def clamp_rows(A: np.ndarray, norms: np.ndarray, cap: float) -> None:
+    """A ← A · min(1, cap / max(|row|, 1e-300)), ``norms`` (B, M, N) the norms of A's rows."""
+    B, M, N, _ = A.shape
+    for b in range(B):
+        for m in range(M):
+            for i in range(N):
+                f = cap / max(norms[b, m, i], 1e-300) if norms[b, m, i] == norms[b, m, i] else norms[b, m, i]
+                f = min(1.0, f) if f == f else f
+                for j in range(N):
+                    A[b, m, i, j] = A[b, m, i, j] * f
+
+
+@numba.njit(**_JIT)
+def clamp_diagonal(A: np.ndarray, cap: float) -> None:
+    """Each diagonal entry of A clipped to [−cap, cap] (NaN stays NaN)."""
+    B, M, N, _ = A.shape
+    for b in range(B):
+        for m in range(M):
+            for i in range(N):
+                a = A[b, m, i, i]
+                if a < -cap:
+                    a = -cap
+                if a > cap:
+                    a = cap
+                A[b, m, i, i] = a
+
+
+@numba.njit(**_JIT)
+def spring_exponent(sq: np.ndarray, scale: np.ndarray, out: np.ndarray) -> None:
+    """out ← −|c_i − c_j|² / (2 r²), with ``sq`` the squared distances and ``scale`` = 2 r² per row."""
+    B, M, _ = sq.shape
+    for b in range(B):
+        for i in range(M):
+            for j in range(M):
+                out[b, i, j] = -sq[b, i, j] / scale[b]
+
+
+@numba.njit(**_JIT)
+def spring_alive(near: np.ndarray, alive: np.ndarray) -> None:
+    """Only units both alive push each other: near ← near · [alive_i and alive_j]."""
+    B, M, _ = near.shape
+    for b in range(B):
+        for i in range(M):
+            for j in range(M):
+                near[b, i, j] = near[b, i, j] * (1.0 if alive[b, i] and alive[b, j] else 0.0)
+
+
+@numba.njit(**_JIT)
+def spring_step(pull: np.ndarray, spring: np.ndarray, rate: np.ndarray, active: np.ndarray, c: np.ndarray) -> None:
+    """c ← c + α ((κ Σ_j near_ij (c_i − c_j)) · active), ``pull`` the sum, κ = ``spring`` per row."""
+    B, M, N = c.shape
+    for b in range(B):
+        on = 1.0 if active[b] else 0.0
+        for m in range(M):
+            for i in range(N):
+                c[b, m, i] = c[b, m, i] + rate[b] * ((spring[b] * pull[b, m, i]) * on)
