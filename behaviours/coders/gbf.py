@@ -202,18 +202,19 @@ class GBF(Learner):
         self._eye = np.eye(N)
         self._diag = np.eye(N, dtype=bool)
         self._x = None
-        self._publish_params()
         from . import gbf_kernels  # numba's import only once a coder is built (not to validate)
 
         # the functions, not the module, so that a coder can still be deep-copied or pickled
         self._kernels = SimpleNamespace(**{name: getattr(gbf_kernels, name) for name in (
             "eligibility", "store", "apply", "clamp_rows", "clamp_diagonal", "spring_exponent", "spring_alive",
-            "spring_step")})
+            "spring_step", "log_activations", "equal_scales")})
+        self._no_scale = np.zeros((B, M))
         self._rates = {name: np.zeros(B) for name in ("lr_centre", "lr_shape", "lr_scale")}
         per_b = lambda v: np.ascontiguousarray(np.broadcast_to(v, (B, 1, 1))[:, 0, 0], dtype=float)  # noqa: E731
         self._spring_scale = per_b(2 * per_row(p.spring_range, 3) ** 2)  # 2 r², as the exponent divides by it
         self._spring_k = per_b(per_row(p.spring, 3))
         self._near = np.zeros((B, M, M))
+        self._publish_params()
 
     # ------------------------------------------------------------------ the units
 
@@ -223,9 +224,9 @@ class GBF(Learner):
         Ad = np.einsum("bmij,bmj->bmi", self.A, d)
         hd = np.einsum("bmki,bmk->bmi", self.A, Ad)  # H d = Aᵀ(A d), without forming H
         sign, logdet_a = np.linalg.slogdet(self.A)
-        logp = self._log_scales()
-        logg = logp + logdet_a - 0.5 * self.N * LOG2PI - 0.5 * np.einsum("bmi,bmi->bm", Ad, Ad)
-        logg = np.where(self.alive_, logg, -np.inf)
+        logg = np.empty_like(self.logit)
+        self._kernels.log_activations(self._log_scales(), logdet_a, np.einsum("bmi,bmi->bm", Ad, Ad),
+                                      0.5 * self.N * LOG2PI, self.alive_, logg)
         top = logg.max(axis=1, keepdims=True)
         w = np.exp(logg - top)
         phi = w / w.sum(axis=1, keepdims=True)
@@ -233,7 +234,7 @@ class GBF(Learner):
 
     def _log_scales(self) -> np.ndarray:
         if not (self.params.scales or self.seeded):
-            return np.zeros_like(self.logit)
+            return self._no_scale  # ln p̂ = 0 (zeros, never written)
         a = np.where(self.alive_, self.logit, -np.inf)
         a = a - a.max(axis=1, keepdims=True)
         return a - np.log(np.exp(a).sum(axis=1, keepdims=True))
@@ -378,6 +379,8 @@ class GBF(Learner):
         out = self.out
         out["centres"][:] = self.c
         np.einsum("bmki,bmkj->bmij", self.A, self.A, out=out["info"])
-        out["scales"][:] = np.exp(self._log_scales()) if self.params.scales or self.seeded else np.where(
-            self.alive_, 1.0 / np.maximum(self.alive_.sum(axis=1, keepdims=True), 1), 0.0)
+        if self.params.scales or self.seeded:
+            out["scales"][:] = np.exp(self._log_scales())
+        else:
+            self._kernels.equal_scales(self.alive_, out["scales"])
         out["alive"][:] = self.alive_

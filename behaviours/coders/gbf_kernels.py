@@ -133,3 +133,31 @@ def spring_step(pull: np.ndarray, spring: np.ndarray, rate: np.ndarray, active: 
         for m in range(M):
             for i in range(N):
                 c[b, m, i] = c[b, m, i] + rate[b] * ((spring[b] * pull[b, m, i]) * on)
+
+
+@numba.njit(**_JIT)
+def log_activations(logp: np.ndarray, logdet: np.ndarray, q: np.ndarray, const: float, alive: np.ndarray,
+                    out: np.ndarray) -> None:
+    """ln g = ln p̂ + ln|A| − (N/2) ln 2π − ½ |A d|² (``q`` = |A d|², ``const`` = (N/2) ln 2π), −∞ for a unit
+    not alive."""
+    B, M = out.shape
+    for b in range(B):
+        for m in range(M):
+            if alive[b, m]:
+                out[b, m] = ((logp[b, m] + logdet[b, m]) - const) - 0.5 * q[b, m]
+            else:
+                out[b, m] = -np.inf
+
+
+@numba.njit(**_JIT)
+def equal_scales(alive: np.ndarray, out: np.ndarray) -> None:
+    """Without learned scales every living unit of a row weighs 1/(units alive), a dead one 0."""
+    B, M = out.shape
+    for b in range(B):
+        k = 0
+        for m in range(M):
+            if alive[b, m]:
+                k += 1
+        share = 1.0 / max(k, 1)
+        for m in range(M):
+            out[b, m] = share if alive[b, m] else 0.0
