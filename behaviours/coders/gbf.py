@@ -207,7 +207,7 @@ class GBF(Learner):
         # the functions, not the module, so that a coder can still be deep-copied or pickled
         self._kernels = SimpleNamespace(**{name: getattr(gbf_kernels, name) for name in (
             "eligibility", "store", "apply", "clamp_rows", "clamp_diagonal", "spring_exponent", "spring_alive",
-            "spring_step", "log_activations", "equal_scales")})
+            "spring_step", "log_activations", "equal_scales", "publish")})
         self._no_scale = np.zeros((B, M))
         self._rates = {name: np.zeros(B) for name in ("lr_centre", "lr_shape", "lr_scale")}
         per_b = lambda v: np.ascontiguousarray(np.broadcast_to(v, (B, 1, 1))[:, 0, 0], dtype=float)  # noqa: E731
@@ -361,9 +361,7 @@ class GBF(Learner):
     # ------------------------------------------------------------------ outputs
 
     def _publish(self, f: dict, point: np.ndarray, active: np.ndarray) -> None:
-        out, rows = self.out, active[:, None]
-        np.copyto(out["phi"], f["phi"], where=rows)
-        np.copyto(out["g"], f["g"], where=rows)
+        out = self.out
         if self.params.reconstruction == "principal_axis":
             _, vecs = np.linalg.eigh(np.einsum("bmki,bmkj->bmij", self.A, self.A))  # smallest: the longest axis
             u = vecs[..., :, 0]
@@ -371,9 +369,9 @@ class GBF(Learner):
             recon = np.einsum("bm,bmn->bn", f["phi"], local)
         else:
             recon = np.einsum("bm,bmn->bn", f["phi"], self.c)
-        np.copyto(out["recon"], recon, where=rows)
         err = point - recon
-        np.copyto(out["recon_error"], np.einsum("bn,bn->b", err, err), where=active)
+        self._kernels.publish(active, f["phi"], f["g"], recon, np.einsum("bn,bn->b", err, err), out["phi"],
+                              out["g"], out["recon"], out["recon_error"])
 
     def _publish_params(self) -> None:
         out = self.out

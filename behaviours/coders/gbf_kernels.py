@@ -161,3 +161,19 @@ def equal_scales(alive: np.ndarray, out: np.ndarray) -> None:
         share = 1.0 / max(k, 1)
         for m in range(M):
             out[b, m] = share if alive[b, m] else 0.0
+
+
+@numba.njit(**_JIT)
+def publish(active: np.ndarray, phi: np.ndarray, g: np.ndarray, recon: np.ndarray, recon_error: np.ndarray,
+            out_phi: np.ndarray, out_g: np.ndarray, out_recon: np.ndarray, out_error: np.ndarray) -> None:
+    """The active rows' φ, g, x̂ and |x − x̂|² into the output ports (the other rows keep theirs)."""
+    B, M = phi.shape
+    for b in range(B):
+        if not active[b]:
+            continue
+        for m in range(M):
+            out_phi[b, m] = phi[b, m]
+            out_g[b, m] = g[b, m]
+        for i in range(recon.shape[1]):
+            out_recon[b, i] = recon[b, i]
+        out_error[b] = recon_error[b]
