@@ -247,10 +247,9 @@ class Simulation:
         max_steps, learn = ph.max_steps, ph.learn
         progress, ticks0 = self.progress, self.ticks
         ended, advance = np.zeros(self.B, bool), np.zeros(self.B, bool)
-        cut = world.out.get("truncated")  # a world's own time limit (Gymnasium's truncated)
+        cut = world.out.get("truncated", np.zeros(self.B, bool))  # a world's own time limit (Gymnasium's)
         from . import scheduler_kernels as k  # numba's import when a run starts (not to validate)
 
-        has_cut, cut = cut is not None, (ended if cut is None else cut)
         check_at = self.ticks + GUARD_EVERY
         while np.count_nonzero(active):  # count_nonzero: a C call, where .any() goes through Python
             for step, x, c in plan:
@@ -259,7 +258,7 @@ class Simulation:
                 np.copyto(dst, src)
             if tick_records:
                 self.recorder.on_tick(self.phase, active, self.trial_in_phase, steps)
-            if k.trial_ends(steps, max_steps, done, cut, has_cut, active, ended):
+            if k.trial_ends(steps, max_steps, done, cut, active, ended):
                 self._end_trials(ended, ph)
             k.advancing(active, ended, advance)
             world.step(advance)

@@ -11,12 +11,12 @@ import numpy as np
 
 
 @numba.njit(cache=True, nogil=True)
-def trial_ends(steps: np.ndarray, max_steps: int, done: np.ndarray, cut: np.ndarray, has_cut: bool,
-               active: np.ndarray, ended: np.ndarray) -> int:
+def trial_ends(steps: np.ndarray, max_steps: int, done: np.ndarray, cut: np.ndarray, active: np.ndarray,
+               ended: np.ndarray) -> int:
     """``ended`` ← active and (at ``max_steps``, ``done`` or the world's ``cut``); returns how many."""
     count = 0
     for b in range(steps.shape[0]):
-        end = active[b] and (steps[b] >= max_steps or done[b] or (has_cut and cut[b]))
+        end = active[b] and (steps[b] >= max_steps or done[b] or cut[b])
         ended[b] = end
         if end:
             count += 1

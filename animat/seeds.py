@@ -64,9 +64,9 @@ class RunStreams:
 
             self._kernels = SimpleNamespace(needs_refill=seeds_kernels.needs_refill,  # functions: deep-copyable
                                             serve=seeds_kernels.serve)
-        has_mask = mask is not None
-        mask = mask if has_mask else self._all
-        if self._kernels.needs_refill(pos, k, self.CHUNK, mask, has_mask):
+        if mask is None:
+            mask = self._all
+        if self._kernels.needs_refill(pos, k, self.CHUNK, mask):
             need = (pos + k > self.CHUNK) & mask
             for b in need.nonzero()[0]:
                 rest = self.CHUNK - pos[b]
@@ -76,7 +76,7 @@ class RunStreams:
                 buf[b, rest:] = g.random(fresh) if kind == "uniform" else g.standard_normal(fresh)
                 pos[b] = 0
         out = np.empty((len(pos), k))
-        self._kernels.serve(buf, pos, k, self.CHUNK, mask, has_mask, out)
+        self._kernels.serve(buf, pos, k, self.CHUNK, mask, out)
         return out
 
     def restart(self, mask: np.ndarray, phase: int, trials: np.ndarray) -> None:

@@ -260,11 +260,7 @@ class GBF(Learner):
 
     def _scaled(self, name: str, ctx, arr: np.ndarray) -> np.ndarray:
         """``arr`` (batch first) times the learning rate ``name``, a constant or one value per run."""
-        s: Schedule = getattr(self.params, name)
-        if s.constant:
-            return per_row(s.start, arr.ndim) * arr
-        rate = np.asarray(self.rate(name, ctx), float)
-        return rate.reshape((-1,) + (1,) * (arr.ndim - 1)) * arr
+        return self._rate_rows(name, ctx).reshape((-1,) + (1,) * (arr.ndim - 1)) * arr
 
     # ------------------------------------------------------------------ learning
 
@@ -277,11 +273,9 @@ class GBF(Learner):
 
     def _apply(self, e: np.ndarray, ctx) -> None:
         """θ += α e ē for the rows where e ≠ 0 (reinforcement)."""
-        p, shape = self.params, not self.fixed_shape
-        self._kernels.apply(e, self._rate_rows("lr_centre", ctx), self._rate_rows("lr_shape", ctx) if shape else
-                            self._rates["lr_shape"], self._rate_rows("lr_scale", ctx) if p.scales else
-                            self._rates["lr_scale"], shape, p.scales, self.elig_c, self.elig_A, self.elig_s, self.c,
-                            self.A, self.logit)
+        shape, rate = not self.fixed_shape, self._rate_rows
+        self._kernels.apply(e, rate("lr_centre", ctx), rate("lr_shape", ctx), rate("lr_scale", ctx), shape,
+                            self.params.scales, self.elig_c, self.elig_A, self.elig_s, self.c, self.A, self.logit)
         if shape:
             self._clamp()
 

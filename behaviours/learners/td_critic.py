@@ -102,7 +102,6 @@ class TDCritic(Learner):
         accumulating = p.trace_kind == "accumulating"
         self._decay = np.ascontiguousarray(p.gamma * lam if accumulating else lam, dtype=np.float64)
         self._gain = np.ascontiguousarray(1.0 - lam if not accumulating else np.ones(B))
-        self._plain = accumulating  # ē += φ (a gain of 1: 1.0 · φ is φ to the bit)
         # scratch buffers, so that a tick allocates nothing
         self._v, self._lr = np.zeros(B), np.zeros(B)
         self._never = np.zeros(B, bool)  # ``done`` when nothing is connected to it
@@ -138,7 +137,7 @@ class TDCritic(Learner):
         if mode == k.LEARN_STEP:
             v = self._predict(phi)  # V(t+1|t+1) with the new weights
         # ē(t+1) = φ(t+1) + γλ ē(t) (eq. 2.3.10); a terminal state leaves no trace
-        k.trace_and_outputs(v, phi, done, ctx.active, self._decay, self._gain, self._plain, self.trace,
+        k.trace_and_outputs(v, phi, done, ctx.active, self._decay, self._gain, self.trace,
                             self.prev_value, self.has_prev, out["value"])
         return out
 

@@ -57,10 +57,11 @@ def td_error_and_update(v: np.ndarray, r: np.ndarray, done: np.ndarray, active: 
 
 @numba.njit(**_JIT)
 def trace_and_outputs(v: np.ndarray, phi: np.ndarray, done: np.ndarray, active: np.ndarray,
-                      decay: np.ndarray, gain: np.ndarray, plain: bool, trace: np.ndarray,
+                      decay: np.ndarray, gain: np.ndarray, trace: np.ndarray,
                       prev_value: np.ndarray, has_prev: np.ndarray, value: np.ndarray) -> None:
-    """ē ← γλ ē + φ (accumulating; ``plain``) or λ ē + (1 − λ) φ (eq. 2.3.10) in the active rows, 0 at a
-    terminal one; V (0 at terminal rows) becomes the active rows' ``value`` and next tick's V_prev."""
+    """ē ← γλ ē + φ (accumulating: ``gain`` 1, and 1 · φ is φ to the bit) or λ ē + (1 − λ) φ (eq. 2.3.10)
+    in the active rows, 0 at a terminal one; V (0 at terminal rows) becomes the active rows' ``value``
+    and next tick's V_prev."""
     B, n = trace.shape
     for b in range(B):
         if not active[b]:
@@ -69,9 +70,6 @@ def trace_and_outputs(v: np.ndarray, phi: np.ndarray, done: np.ndarray, active: 
             v[b] = 0.0
             for i in range(n):
                 trace[b, i] = 0.0
-        elif plain:
-            for i in range(n):
-                trace[b, i] = trace[b, i] * decay[b] + phi[b, i]
         else:
             for i in range(n):
                 trace[b, i] = trace[b, i] * decay[b] + gain[b] * phi[b, i]

@@ -22,12 +22,12 @@ def data():
             "prev": rng.normal(size=B), "lr": rng.uniform(size=B), "w": rng.normal(size=(B, N))}
 
 
-@pytest.mark.parametrize("plain", [True, False])
+@pytest.mark.parametrize("plain", [True, False])  # accumulating (ē += φ, a gain of 1) or exponential
 def test_traces_and_outputs_are_numpys_to_the_bit(data, plain):
     d = data
     trace, prev, has, value = d["trace"].copy(), np.zeros(B), np.zeros(B, bool), np.full(B, 7.0)
-    k.trace_and_outputs(d["v"].copy(), d["phi"], d["done"], d["active"], d["decay"], d["gain"], plain, trace,
-                        prev, has, value)
+    gain = np.ones(B) if plain else d["gain"]
+    k.trace_and_outputs(d["v"].copy(), d["phi"], d["done"], d["active"], d["decay"], gain, trace, prev, has, value)
     grow, end = d["active"] & ~d["done"], d["active"] & d["done"]
     want = d["trace"].copy()
     fresh = d["phi"][grow] if plain else d["gain"][grow, None] * d["phi"][grow]
