@@ -31,9 +31,14 @@ class Schedule(BaseModel):
         """Value after ``t`` counts (an array gives one value per run)."""
         if self.kind == "constant":
             return self.start
-        frac = np.minimum(np.asarray(t, dtype=float) / self.over, 1.0)
         if self.kind == "linear":
-            return self.start + (self.end - self.start) * frac
+            rows = t if isinstance(t, np.ndarray) and t.ndim == 1 else np.asarray(t).ravel()
+            out = np.empty(rows.shape[0])
+            start = self.start  # a float, or one value per row (animat/row_params.py)
+            per_row = isinstance(start, np.ndarray)
+            _linear()(0.0 if per_row else start, start if per_row else _ONE_START, self.end, self.over, rows, out)
+            return out if rows is t else out.reshape(np.shape(t)) if np.ndim(t) else float(out[0])
+        frac = np.minimum(np.asarray(t, dtype=float) / self.over, 1.0)
         return self.start * (self.end / self.start) ** frac
 
     def now(self, ctx) -> float | np.ndarray:
@@ -43,6 +48,19 @@ class Schedule(BaseModel):
     def bounds(self) -> tuple[float, float]:
         vals = [self.start] + ([] if self.end is None else [self.end])
         return min(vals), max(vals)
+
+
+_ONE_START = np.empty(0)  # no per-row starts: the schedule's one start serves every row
+_KERNEL: list = []
+
+
+def _linear():
+    """The compiled linear schedule, imported on first use (validating a file never imports numba)."""
+    if not _KERNEL:
+        from .schedules_kernels import linear
+
+        _KERNEL.append(linear)
+    return _KERNEL[0]
 
 
 _FORMS = "a number, {linear: [start, end], over: N} or {exponential: [start, end], over: N}"

@@ -206,31 +206,40 @@ class GBF(Learner):
 
         # the functions, not the module, so that a coder can still be deep-copied or pickled
         self._kernels = SimpleNamespace(**{name: getattr(gbf_kernels, name) for name in (
-            "eligibility", "store", "apply", "clamp_rows", "clamp_diagonal", "spring_exponent", "spring_alive",
-            "spring_step", "log_activations", "equal_scales", "publish")})
+            "learn", "clamp", "store", "spring_differences", "spring_exponent", "spring_alive", "spring_pull",
+            "spring_step", "activations",
+            "normalise", "publish", "publish_params")})
         self._no_scale = np.zeros((B, M))
         self._rates = {name: np.zeros(B) for name in ("lr_centre", "lr_shape", "lr_scale")}
+        # scratch, so that a tick allocates little: the forward pass, and what end_trial's update lacks
+        self._d, self._Ad, self._hd = np.zeros((B, M, N)), np.zeros((B, M, N)), np.zeros((B, M, N))
+        self._q, self._logg, self._phi = np.zeros((B, M)), np.zeros((B, M)), np.zeros((B, M))
+        self._z = np.zeros((B, 2 * M))  # exp's input: ln g − max ln g, then ln g
+        self._never, self._no_mean = np.zeros(B, bool), np.zeros(B)
         per_b = lambda v: np.ascontiguousarray(np.broadcast_to(v, (B, 1, 1))[:, 0, 0], dtype=float)  # noqa: E731
         self._spring_scale = per_b(2 * per_row(p.spring_range, 3) ** 2)  # 2 r², as the exponent divides by it
         self._spring_k = per_b(per_row(p.spring, 3))
-        self._near = np.zeros((B, M, M))
+        self._near, self._diff, self._pull = np.zeros((B, M, M)), np.zeros((B, M, M, N)), np.zeros((B, M, N))
         self._publish_params()
 
     # ------------------------------------------------------------------ the units
 
     def forward(self, x: np.ndarray) -> dict[str, np.ndarray]:
-        """Activations and the pieces of their gradients at ``x`` (B, N), for all units."""
-        d = x[:, None, :] - self.c  # (B, M, N)
-        Ad = np.einsum("bmij,bmj->bmi", self.A, d)
-        hd = np.einsum("bmki,bmk->bmi", self.A, Ad)  # H d = Aᵀ(A d), without forming H
-        sign, logdet_a = np.linalg.slogdet(self.A)
-        logg = np.empty_like(self.logit)
-        self._kernels.log_activations(self._log_scales(), logdet_a, np.einsum("bmi,bmi->bm", Ad, Ad),
-                                      0.5 * self.N * LOG2PI, self.alive_, logg)
-        top = logg.max(axis=1, keepdims=True)
-        w = np.exp(logg - top)
-        phi = w / w.sum(axis=1, keepdims=True)
-        return {"d": d, "Ad": Ad, "hd": hd, "logg": logg, "phi": phi, "g": np.exp(logg)}
+        """Activations and the pieces of their gradients at ``x`` (B, N), for all units (scratch arrays,
+        valid until the next call)."""
+        d, Ad, z, M = self._d, self._Ad, self._z, self.params.units
+        np.subtract(x[:, None, :], self.c, out=d)  # (B, M, N)
+        own = self.N <= 2  # A d and |A d|²: numpy's order is the kernel's on every CPU only up to two terms
+        if not own:
+            np.einsum("bmij,bmj->bmi", self.A, d, out=Ad)
+            np.einsum("bmi,bmi->bm", Ad, Ad, out=self._q)
+        _, logdet_a = np.linalg.slogdet(self.A)
+        # H d = Aᵀ(A d), without forming H; ln g; and exp's input (φ by log-sum-exp, and g)
+        self._kernels.activations(self.A, d, own, Ad, self._q, self._log_scales(), logdet_a, 0.5 * self.N * LOG2PI,
+                                  self.alive_, self._hd, self._logg, z)
+        np.exp(z, out=z)
+        self._kernels.normalise(z, self._phi)
+        return {"d": d, "Ad": Ad, "hd": self._hd, "logg": self._logg, "phi": self._phi, "g": z[:, M:]}
 
     def _log_scales(self) -> np.ndarray:
         if not (self.params.scales or self.seeded):
@@ -250,13 +259,20 @@ class GBF(Learner):
         return np.linalg.inv(A).swapaxes(-1, -2) - f["Ad"][..., :, None] * d[..., None, :]
 
     def _spring(self) -> np.ndarray:
-        """Σ_j near_ij (c_i − c_j), near_ij = exp(−|c_i − c_j|²/(2 r²)) between living units (κ applied later)."""
-        k = self._kernels
-        diff = self.c[:, :, None, :] - self.c[:, None, :, :]  # (B, M, M, N): c_i − c_j
-        k.spring_exponent(np.einsum("bijn,bijn->bij", diff, diff), self._spring_scale, self._near)
-        near = np.exp(self._near, out=self._near)
+        """Σ_j near_ij (c_i − c_j), near_ij = exp(−|c_i − c_j|²/(2 r²)) between living units (κ applied later).
+
+        The kernels sum what numpy sums alike on every CPU (module docstring of ``gbf_kernels``):
+        |c_i − c_j|² over at most two axes, the pull over j (a strided axis) with two or more."""
+        k, diff, near, N = self._kernels, self._diff, self._near, self.N
+        k.spring_differences(self.c, diff)  # (B, M, M, N): c_i − c_j
+        sq = near if N <= 2 else np.einsum("bijn,bijn->bij", diff, diff)  # (near: a placeholder, not read)
+        k.spring_exponent(diff, sq, N <= 2, self._spring_scale, near)
+        np.exp(near, out=near)
         k.spring_alive(near, self.alive_)
-        return np.einsum("bij,bijn->bin", near, diff)
+        if N == 1:
+            return np.einsum("bij,bijn->bin", near, diff)
+        k.spring_pull(near, diff, self._pull)
+        return self._pull
 
     def _scaled(self, name: str, ctx, arr: np.ndarray) -> np.ndarray:
         """``arr`` (batch first) times the learning rate ``name``, a constant or one value per run."""
@@ -271,38 +287,37 @@ class GBF(Learner):
         buf[...] = s.start if s.constant else self.rate(name, ctx)
         return buf
 
-    def _apply(self, e: np.ndarray, ctx) -> None:
-        """θ += α e ē for the rows where e ≠ 0 (reinforcement)."""
-        shape, rate = not self.fixed_shape, self._rate_rows
-        self._kernels.apply(e, rate("lr_centre", ctx), rate("lr_shape", ctx), rate("lr_scale", ctx), shape,
-                            self.params.scales, self.elig_c, self.elig_A, self.elig_s, self.c, self.A, self.logit)
-        if shape:
-            self._clamp()
+    def _learn(self, error: np.ndarray, gate: np.ndarray, ctx, credit: np.ndarray | None = None,
+               rows: np.ndarray | None = None) -> np.ndarray:
+        """Reinforcement: θ += α e ē with e = error in the rows of ``gate`` whose eligibility is built
+        (the fields clamped); then, given the ``credit`` that judges the stored point, ē = λ ē +
+        ∂(credit·φ)/∂θ there for ``rows`` (β = φ (credit − credit·φ)). Returns the centres' rate."""
+        p, rate = self.params, self._rate_rows
+        rate_c = rate("lr_centre", ctx)
+        rate_A = self._rates["lr_shape"] if self.fixed_shape else rate("lr_shape", ctx)
+        rate_s = rate("lr_scale", ctx) if p.scales else self._rates["lr_scale"]
+        if credit is None:
+            credit, mean, rows = self._no_scale, self._no_mean, self._never
+        else:
+            mean = np.einsum("bm,bm->b", credit, self.stored_phi)
+        self._kernels.learn(error, gate, self.elig_valid, rows, rate_c, rate_A, rate_s, not self.fixed_shape,
+                            p.scales, self.diagonal, 1.0 / p.min_width, credit, mean, p.trace, self.stored_phi,
+                            self.stored_hd, self.stored_dA, self.elig_c, self.elig_A, self.elig_s, self.c, self.A,
+                            self.logit)
+        return rate_c
 
     def _clamp(self) -> None:
         """Keep every axis of every field at least ``min_width`` wide (|A| rows bounded)."""
-        cap = 1.0 / self.params.min_width
-        if self.diagonal:
-            self._kernels.clamp_diagonal(self.A, cap)
-        else:
-            self._kernels.clamp_rows(self.A, np.linalg.norm(self.A, axis=3), cap)
-
-    def _eligibility(self, credit: np.ndarray, rows: np.ndarray) -> None:
-        """ē = λ ē + ∂(credit·φ)/∂θ at the stored point, for ``rows``: β = φ (credit − credit·φ)."""
-        mean = np.einsum("bm,bm->b", credit, self.stored_phi)
-        self._kernels.eligibility(self.stored_phi, credit, mean, rows, self.params.trace, self.stored_hd,
-                                  self.stored_dA, self.elig_c, self.elig_A, self.elig_s)
+        self._kernels.clamp(self.A, 1.0 / self.params.min_width, self.diagonal)
 
     def step(self, x, ctx):
         p, active = self.params, ctx.active
         self._x = x
         point = x["x"]
         reinforce = p.learning == "reinforcement"
+        rate_c = None
         if reinforce and ctx.learn and "error" in x and "credit" in x:
-            e = x["error"] * (active & self.elig_valid)
-            self._apply(e, ctx)
-            self._eligibility(x["credit"], active & self.has_stored)
-            self.elig_valid |= active & self.has_stored
+            rate_c = self._learn(x["error"], active, ctx, x["credit"], active & self.has_stored)
         if p.node_generation is not None and ctx.learn:
             self._generate(point, active if "done" not in x else active & ~x["done"])
         f = self.forward(point)
@@ -316,7 +331,8 @@ class GBF(Learner):
         elif p.learning != "none" and ctx.learn:
             self._unsupervised(f, active if "done" not in x else active & ~x["done"], ctx)
         if push is not None:
-            self._kernels.spring_step(push, self._spring_k, self._rate_rows("lr_centre", ctx), active, self.c)
+            rate_c = self._rate_rows("lr_centre", ctx) if rate_c is None else rate_c
+            self._kernels.spring_step(push, self._spring_k, rate_c, active, self.c)
         self._publish_params()
         return self.out
 
@@ -350,7 +366,7 @@ class GBF(Learner):
         x = self._x
         if self.params.learning != "reinforcement" or not ctx.learn or x is None or "error" not in x:
             return
-        self._apply(x["error"] * (mask & self.elig_valid), ctx)
+        self._learn(x["error"], mask, ctx)
 
     # ------------------------------------------------------------------ outputs
 
@@ -368,11 +384,8 @@ class GBF(Learner):
                               out["g"], out["recon"], out["recon_error"])
 
     def _publish_params(self) -> None:
-        out = self.out
-        out["centres"][:] = self.c
-        np.einsum("bmki,bmkj->bmij", self.A, self.A, out=out["info"])
-        if self.params.scales or self.seeded:
+        out, learned = self.out, self.params.scales or self.seeded
+        self._kernels.publish_params(self.c, self.A, self.alive_, not learned, out["centres"], out["info"],
+                                     out["scales"], out["alive"])
+        if learned:
             out["scales"][:] = np.exp(self._log_scales())
-        else:
-            self._kernels.equal_scales(self.alive_, out["scales"])
-        out["alive"][:] = self.alive_

@@ -1,9 +1,12 @@
-"""The GBF coder's reinforcement bookkeeping, compiled (numba, cached on disk): see
+"""The GBF coder's arithmetic outside numpy's sums, compiled (numba, cached on disk): see
 :mod:`animat.behaviours.coders.gbf`.
 
-The sums (``einsum``), ``inv``, ``slogdet`` and ``exp`` stay numpy calls (a loop would sum in another
-order, LAPACK and numpy's ``exp`` round their own way); what is here is elementwise, in numpy's order
-of operations, one at a time (no fast-math), so the numbers are the same to the bit.
+Numpy keeps what it computes differently from one CPU to another or from one shape to another:
+``einsum`` over a contiguous axis (its SIMD lanes, with fused multiply-adds where the CPU has
+them), ``inv`` and ``slogdet`` (LAPACK) and ``exp``. What is here is numpy's arithmetic in numpy's
+order, one operation at a time (no fast-math), so the numbers are the same to the bit: elementwise
+steps; the sums numpy does in a plain loop (an ``einsum`` over a strided axis: term by term, from
+zero), and ``sum`` along an axis, whose pairwise order :func:`pairwise` follows.
 """
 
 from __future__ import annotations
@@ -105,13 +108,44 @@ def clamp_diagonal(A: np.ndarray, cap: float) -> None:
 
 
 @numba.njit(**_JIT)
-def spring_exponent(sq: np.ndarray, scale: np.ndarray, out: np.ndarray) -> None:
-    """out ← −|c_i − c_j|² / (2 r²), with ``sq`` the squared distances and ``scale`` = 2 r² per row."""
-    B, M, _ = sq.shape
+def spring_differences(c: np.ndarray, diff: np.ndarray) -> None:
+    """diff[b, i, j] ← c_i − c_j."""
+    B, M, N = c.shape
     for b in range(B):
         for i in range(M):
             for j in range(M):
-                out[b, i, j] = -sq[b, i, j] / scale[b]
+                for n in range(N):
+                    diff[b, i, j, n] = c[b, i, n] - c[b, j, n]
+
+
+@numba.njit(**_JIT)
+def spring_exponent(diff: np.ndarray, sq: np.ndarray, own: bool, scale: np.ndarray, out: np.ndarray) -> None:
+    """out ← −|c_i − c_j|² / (2 r²), ``scale`` = 2 r² per row; the squared distances summed here from
+    ``diff`` with ``own`` (at most two axes: numpy's order on every CPU), else read from ``sq``."""
+    B, M, _, N = diff.shape
+    for b in range(B):
+        for i in range(M):
+            for j in range(M):
+                if own:
+                    d2 = 0.0
+                    for n in range(N):
+                        d2 += diff[b, i, j, n] * diff[b, i, j, n]
+                else:
+                    d2 = sq[b, i, j]
+                out[b, i, j] = -d2 / scale[b]
+
+
+@numba.njit(**_JIT)
+def spring_pull(near: np.ndarray, diff: np.ndarray, out: np.ndarray) -> None:
+    """out[b, i] ← Σ_j near_ij (c_i − c_j), term by term from zero (as ``einsum`` sums a strided axis)."""
+    B, M, _, N = diff.shape
+    for b in range(B):
+        for i in range(M):
+            for n in range(N):
+                acc = 0.0
+                for j in range(M):
+                    acc += near[b, i, j] * diff[b, i, j, n]
+                out[b, i, n] = acc
 
 
 @numba.njit(**_JIT)
@@ -177,3 +211,173 @@ def publish(active: np.ndarray, phi: np.ndarray, g: np.ndarray, recon: np.ndarra
         for i in range(recon.shape[1]):
             out_recon[b, i] = recon[b, i]
         out_error[b] = recon_error[b]
+
+
+@numba.njit(**_JIT)
+def _block(a: np.ndarray, start: int, n: int) -> float:
+    """numpy's pairwise sum of at most 128 terms: term by term below 8, else 8 running sums."""
+    if n < 8:
+        res = 0.0
+        for i in range(n):
+            res += a[start + i]
+        return res
+    r0, r1, r2, r3 = a[start], a[start + 1], a[start + 2], a[start + 3]
+    r4, r5, r6, r7 = a[start + 4], a[start + 5], a[start + 6], a[start + 7]
+    i = 8
+    while i < n - n % 8:
+        j = start + i
+        r0 += a[j]
+        r1 += a[j + 1]
+        r2 += a[j + 2]
+        r3 += a[j + 3]
+        r4 += a[j + 4]
+        r5 += a[j + 5]
+        r6 += a[j + 6]
+        r7 += a[j + 7]
+        i += 8
+    res = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
+    while i < n:
+        res += a[start + i]
+        i += 1
+    return res
+
+
+@numba.njit(**_JIT)
+def pairwise(a: np.ndarray, start: int, n: int) -> float:
+    """Σ a[start:start + n] in numpy's pairwise order (its ``add.reduce`` along an axis): blocks of at
+    most 128 terms (:func:`_block`), a longer run split in two halves (the first a multiple of 8)
+    whose sums are added. The halving runs on an explicit stack: numba cannot cache a recursive
+    function that another one calls."""
+    if n <= 128:
+        return _block(a, start, n)
+    starts, sizes = np.empty(64, np.int64), np.empty(64, np.int64)
+    left, waiting = np.empty(64), np.zeros(64, np.bool_)  # a frame's left half's sum, once known
+    starts[0], sizes[0] = start, n
+    top = 0
+    while True:
+        if sizes[top] > 128:  # split: the left half first
+            half = sizes[top] // 2
+            half -= half % 8
+            starts[top + 1], sizes[top + 1], waiting[top + 1] = starts[top], half, False
+            top += 1
+            continue
+        value = _block(a, starts[top], sizes[top])  # a leaf: its sum goes to the frames below
+        top -= 1
+        while top >= 0 and waiting[top]:
+            value = left[top] + value  # both halves done
+            top -= 1
+        if top < 0:
+            return value
+        left[top], waiting[top] = value, True  # the left half is done: now the right half
+        half = sizes[top] // 2
+        half -= half % 8
+        starts[top + 1], sizes[top + 1], waiting[top + 1] = starts[top] + half, sizes[top] - half, False
+        top += 1
+
+
+@numba.njit(**_JIT)
+def clamp(A: np.ndarray, cap: float, diagonal: bool) -> None:
+    """Keep every axis of every field at least 1/cap wide: full fields scale each row of A by
+    min(1, cap / max(|row|, 1e-300)) (|row| as ``np.linalg.norm(A, axis=3)``), diagonal ones clip
+    the diagonal to [−cap, cap]."""
+    if diagonal:
+        clamp_diagonal(A, cap)
+        return
+    B, M, N, _ = A.shape
+    sq = np.empty(N)
+    norms = np.empty((B, M, N))
+    for b in range(B):
+        for m in range(M):
+            for i in range(N):
+                for j in range(N):
+                    sq[j] = A[b, m, i, j] * A[b, m, i, j]
+                norms[b, m, i] = np.sqrt(0.0 + pairwise(sq, 0, N))
+    clamp_rows(A, norms, cap)
+
+
+@numba.njit(**_JIT)
+def learn(error: np.ndarray, gate: np.ndarray, elig_valid: np.ndarray, rows: np.ndarray, rate_c: np.ndarray,
+          rate_A: np.ndarray, rate_s: np.ndarray, shape: bool, scales: bool, diagonal: bool, cap: float,
+          credit: np.ndarray, mean: np.ndarray, decay: float, stored_phi: np.ndarray, stored_hd: np.ndarray,
+          stored_dA: np.ndarray, elig_c: np.ndarray, elig_A: np.ndarray, elig_s: np.ndarray, c: np.ndarray,
+          A: np.ndarray, logit: np.ndarray) -> None:
+    """One reinforcement update: e = error · [gate ∧ elig_valid]; θ += α e ē (:func:`apply`), the
+    fields clamped (with ``shape``); then, in ``rows``, the eligibility of the stored point
+    (:func:`eligibility`, ``mean`` = credit·φ) and ``elig_valid`` set."""
+    B = error.shape[0]
+    e = np.empty(B)
+    for b in range(B):
+        e[b] = error[b] * (1.0 if gate[b] and elig_valid[b] else 0.0)
+    apply(e, rate_c, rate_A, rate_s, shape, scales, elig_c, elig_A, elig_s, c, A, logit)
+    if shape:
+        clamp(A, cap, diagonal)
+    eligibility(stored_phi, credit, mean, rows, decay, stored_hd, stored_dA, elig_c, elig_A, elig_s)
+    for b in range(B):
+        elig_valid[b] = elig_valid[b] or rows[b]
+
+
+@numba.njit(**_JIT)
+def activations(A: np.ndarray, d: np.ndarray, own: bool, Ad: np.ndarray, q: np.ndarray, logp: np.ndarray,
+                logdet: np.ndarray, const: float, alive: np.ndarray, hd: np.ndarray, logg: np.ndarray,
+                z: np.ndarray) -> None:
+    """With ``own`` (at most two axes: numpy's order on every CPU), A d into ``Ad`` and |A d|² into ``q``
+    (else both are given); H d = Aᵀ (A d) into ``hd``; ln g into ``logg`` (:func:`log_activations`);
+    and the exponents of φ's numerators, ln g − max ln g, into ``z[:, :M]`` and ln g into ``z[:, M:]``,
+    for one ``exp``."""
+    B, M, N = hd.shape
+    for b in range(B):
+        for m in range(M):
+            if own:
+                q2 = 0.0
+                for i in range(N):
+                    acc = 0.0
+                    for j in range(N):
+                        acc += A[b, m, i, j] * d[b, m, j]
+                    Ad[b, m, i] = acc
+                    q2 += acc * acc
+                q[b, m] = q2
+            for i in range(N):
+                acc = 0.0
+                for k in range(N):
+                    acc += A[b, m, k, i] * Ad[b, m, k]
+                hd[b, m, i] = acc
+    log_activations(logp, logdet, q, const, alive, logg)
+    for b in range(B):
+        top = logg[b, 0]
+        for m in range(1, M):
+            v = logg[b, m]
+            if v > top or v != v:  # numpy's max: a NaN wins
+                top = v
+        for m in range(M):
+            z[b, m] = logg[b, m] - top
+            z[b, M + m] = logg[b, m]
+
+
+@numba.njit(**_JIT)
+def normalise(w: np.ndarray, phi: np.ndarray) -> None:
+    """φ = w / Σ w per row (the sum in numpy's pairwise order), ``w`` = exp(ln g − max ln g)."""
+    B, M = phi.shape
+    for b in range(B):
+        total = 0.0 + pairwise(w[b], 0, M)
+        for m in range(M):
+            phi[b, m] = w[b, m] / total
+
+
+@numba.njit(**_JIT)
+def publish_params(c: np.ndarray, A: np.ndarray, alive: np.ndarray, equal: bool, out_centres: np.ndarray,
+                   out_info: np.ndarray, out_scales: np.ndarray, out_alive: np.ndarray) -> None:
+    """The parameters into the output ports: centres, H = AᵀA (term by term over the rows of A, as
+    ``einsum`` sums a strided axis), the units alive and, with ``equal``, the equal scales."""
+    B, M, N = c.shape
+    for b in range(B):
+        for m in range(M):
+            out_alive[b, m] = alive[b, m]
+            for i in range(N):
+                out_centres[b, m, i] = c[b, m, i]
+                for j in range(N):
+                    acc = 0.0
+                    for k in range(N):
+                        acc += A[b, m, k, i] * A[b, m, k, j]
+                    out_info[b, m, i, j] = acc
+    if equal:
+        equal_scales(alive, out_scales)
