@@ -48,9 +48,10 @@ class Learner(Module):
 
     per_trial: ClassVar[tuple[str, ...]] = ("trace", "has_prev")
 
-    def rate(self, name: str, ctx: StepContext) -> float | np.ndarray:
-        """The learning rate ``params.<name>`` now (per row when it is a schedule)."""
-        return getattr(self.params, name).now(ctx)
+    def rate(self, name: str, ctx: StepContext, out: np.ndarray | None = None) -> float | np.ndarray:
+        """The learning rate ``params.<name>`` now (per row when it is a schedule), written into ``out``
+        (B,) when given."""
+        return getattr(self.params, name).now(ctx, out)
 
     def reset(self, mask: np.ndarray) -> None:
         """A trial starts in the rows of ``mask``: clear the ``per_trial`` arrays, keep the weights."""

@@ -27,23 +27,34 @@ class Schedule(BaseModel):
     def constant(self) -> bool:
         return self.kind == "constant"
 
-    def at(self, t: np.ndarray | int) -> float | np.ndarray:
-        """Value after ``t`` counts (an array gives one value per run)."""
+    def at(self, t: np.ndarray | int, out: np.ndarray | None = None) -> float | np.ndarray:
+        """Value after ``t`` counts (an array gives one value per run); with ``out`` (one row per entry
+        of a 1-D ``t``) the values are written there and ``out`` is returned."""
         if self.kind == "constant":
-            return self.start
+            if out is None:
+                return self.start
+            out[...] = self.start
+            return out
         if self.kind == "linear":
             rows = t if isinstance(t, np.ndarray) and t.ndim == 1 else np.asarray(t).ravel()
-            out = np.empty(rows.shape[0])
+            dest = np.empty(rows.shape[0]) if out is None else out
             start = self.start  # a float, or one value per row (animat/row_params.py)
             per_row = isinstance(start, np.ndarray)
-            _linear()(0.0 if per_row else start, start if per_row else _ONE_START, self.end, self.over, rows, out)
-            return out if rows is t else out.reshape(np.shape(t)) if np.ndim(t) else float(out[0])
+            _linear()(0.0 if per_row else start, start if per_row else _ONE_START, self.end, self.over, rows, dest)
+            return dest if rows is t else dest.reshape(np.shape(t)) if np.ndim(t) else float(dest[0])
         frac = np.minimum(np.asarray(t, dtype=float) / self.over, 1.0)
-        return self.start * (self.end / self.start) ** frac
+        value = self.start * (self.end / self.start) ** frac
+        if out is None:
+            return value
+        out[...] = value
+        return out
 
-    def now(self, ctx) -> float | np.ndarray:
-        """The value for each run at this tick (``ctx``: the step context's counters)."""
-        return self.start if self.kind == "constant" else self.at(ctx.count(self.per))
+    def now(self, ctx, out: np.ndarray | None = None) -> float | np.ndarray:
+        """The value for each run at this tick (``ctx``: the step context's counters), written into
+        ``out`` (B,) when given."""
+        if self.kind == "constant" and out is None:
+            return self.start
+        return self.at(ctx.count(self.per), out)
 
     def bounds(self) -> tuple[float, float]:
         vals = [self.start] + ([] if self.end is None else [self.end])

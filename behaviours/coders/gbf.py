@@ -62,7 +62,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from animat.behaviours.fuzzy.seed import RulesPath, gbf_parameters, gbf_problems, rule_base
 from animat.behaviours.learner import Learner
-from animat.dsl.schedules import Rate, Schedule
+from animat.dsl.schedules import Rate
 from animat.module import In, Out, Params, module, per_row
 
 LOG2PI = np.log(2 * np.pi)
@@ -206,7 +206,7 @@ class GBF(Learner):
 
         # the functions, not the module, so that a coder can still be deep-copied or pickled
         self._kernels = SimpleNamespace(**{name: getattr(gbf_kernels, name) for name in (
-            "learn", "clamp", "store", "spring_differences", "spring_exponent", "spring_alive", "spring_pull",
+            "learn", "clamp", "store", "spring_differences", "spring_exponent", "spring_near", "spring_pull",
             "spring_step", "activations",
             "normalise", "publish", "publish_params")})
         self._no_scale = np.zeros((B, M))
@@ -216,10 +216,12 @@ class GBF(Learner):
         self._q, self._logg, self._phi = np.zeros((B, M)), np.zeros((B, M)), np.zeros((B, M))
         self._z = np.zeros((B, 2 * M))  # exp's input: ln g − max ln g, then ln g
         self._never, self._no_mean = np.zeros(B, bool), np.zeros(B)
+        self._recon, self._err2 = np.zeros((B, N)), np.zeros(B)
         per_b = lambda v: np.ascontiguousarray(np.broadcast_to(v, (B, 1, 1))[:, 0, 0], dtype=float)  # noqa: E731
         self._spring_scale = per_b(2 * per_row(p.spring_range, 3) ** 2)  # 2 r², as the exponent divides by it
         self._spring_k = per_b(per_row(p.spring, 3))
         self._near, self._diff, self._pull = np.zeros((B, M, M)), np.zeros((B, M, M, N)), np.zeros((B, M, N))
+        self._packed = np.zeros((B, M * (M + 1) // 2))  # the spring's symmetric exponents, i ≤ j
         self._publish_params()
 
     # ------------------------------------------------------------------ the units
@@ -262,16 +264,18 @@ class GBF(Learner):
         """Σ_j near_ij (c_i − c_j), near_ij = exp(−|c_i − c_j|²/(2 r²)) between living units (κ applied later).
 
         The kernels sum what numpy sums alike on every CPU (module docstring of ``gbf_kernels``):
-        |c_i − c_j|² over at most two axes, the pull over j (a strided axis) with two or more."""
-        k, diff, near, N = self._kernels, self._diff, self._near, self.N
-        k.spring_differences(self.c, diff)  # (B, M, M, N): c_i − c_j
+        |c_i − c_j|² over at most two axes, the pull over j (a strided axis) with two or more; numpy
+        sums the others, from the differences (B, M, M, N)."""
+        k, c, diff, near, packed, N = self._kernels, self.c, self._diff, self._near, self._packed, self.N
+        if N != 2:
+            k.spring_differences(c, diff)  # c_i − c_j
         sq = near if N <= 2 else np.einsum("bijn,bijn->bij", diff, diff)  # (near: a placeholder, not read)
-        k.spring_exponent(diff, sq, N <= 2, self._spring_scale, near)
-        np.exp(near, out=near)
-        k.spring_alive(near, self.alive_)
+        k.spring_exponent(c, sq, N <= 2, self._spring_scale, packed)  # the upper triangle
+        np.exp(packed, out=packed)
+        k.spring_near(packed, self.alive_, near)
         if N == 1:
             return np.einsum("bij,bijn->bin", near, diff)
-        k.spring_pull(near, diff, self._pull)
+        k.spring_pull(near, c, self._pull)
         return self._pull
 
     def _scaled(self, name: str, ctx, arr: np.ndarray) -> np.ndarray:
@@ -282,10 +286,7 @@ class GBF(Learner):
 
     def _rate_rows(self, name: str, ctx) -> np.ndarray:
         """The learning rate ``name`` now, one value per row (a constant, a row_params array or a schedule)."""
-        buf = self._rates[name]
-        s: Schedule = getattr(self.params, name)
-        buf[...] = s.start if s.constant else self.rate(name, ctx)
-        return buf
+        return self.rate(name, ctx, self._rates[name])
 
     def _learn(self, error: np.ndarray, gate: np.ndarray, ctx, credit: np.ndarray | None = None,
                rows: np.ndarray | None = None) -> np.ndarray:
@@ -377,11 +378,15 @@ class GBF(Learner):
             u = vecs[..., :, 0]
             local = self.c + u * np.einsum("bmn,bmn->bm", u, f["d"])[..., None]
             recon = np.einsum("bm,bmn->bn", f["phi"], local)
+        elif self.N == 2:  # x̂ and |x − x̂|² in the kernel: numpy sums both alike on every CPU (gbf_kernels)
+            self._kernels.publish(active, f["phi"], f["g"], self.c, point, True, self._recon, self._err2,
+                                  out["phi"], out["g"], out["recon"], out["recon_error"])
+            return
         else:
             recon = np.einsum("bm,bmn->bn", f["phi"], self.c)
         err = point - recon
-        self._kernels.publish(active, f["phi"], f["g"], recon, np.einsum("bn,bn->b", err, err), out["phi"],
-                              out["g"], out["recon"], out["recon_error"])
+        self._kernels.publish(active, f["phi"], f["g"], self.c, point, False, recon, np.einsum("bn,bn->b", err, err),
+                              out["phi"], out["g"], out["recon"], out["recon_error"])
 
     def _publish_params(self) -> None:
         out, learned = self.out, self.params.scales or self.seeded

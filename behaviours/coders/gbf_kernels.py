@@ -66,30 +66,25 @@ def store(active: np.ndarray, phi: np.ndarray, hd: np.ndarray, A: np.ndarray, in
 def apply(e: np.ndarray, rate_c: np.ndarray, rate_A: np.ndarray, rate_s: np.ndarray, shape: bool, scales: bool,
           elig_c: np.ndarray, elig_A: np.ndarray, elig_s: np.ndarray, c: np.ndarray, A: np.ndarray,
           logit: np.ndarray) -> None:
-    """θ ← θ + α (e ē) for the centres, the fields (with ``shape``) and the scale logits (with ``scales``)."""
+    """θ ← θ + α (e ē) for the centres, the fields (with ``shape``) and the scale logits (with ``scales``)
+    (each row's parameters as one flat run, which the compiler may do several at a time: each element
+    still gets the same two products and one sum)."""
     B, M, N = c.shape
+    cf, ecf = c.reshape(B, M * N), elig_c.reshape(B, M * N)
+    Af, eAf = A.reshape(B, M * N * N), elig_A.reshape(B, M * N * N)
     for b in range(B):
-        for m in range(M):
-            for i in range(N):
-                c[b, m, i] = c[b, m, i] + rate_c[b] * (e[b] * elig_c[b, m, i])
-                if shape:
-                    for j in range(N):
-                        A[b, m, i, j] = A[b, m, i, j] + rate_A[b] * (e[b] * elig_A[b, m, i, j])
-            if scales:
-                logit[b, m] = logit[b, m] + rate_s[b] * (e[b] * elig_s[b, m])
-
-
-@numba.njit(**_JIT)
-def clamp_rows(A: np.ndarray, norms: np.ndarray, cap: float) -> None:
-    """A ← A · min(1, cap / max(|row|, 1e-300)), ``norms`` (B, M, N) the norms of A's rows."""
-    B, M, N, _ = A.shape
-    for b in range(B):
-        for m in range(M):
-            for i in range(N):
-                f = cap / max(norms[b, m, i], 1e-300) if norms[b, m, i] == norms[b, m, i] else norms[b, m, i]
-                f = min(1.0, f) if f == f else f
-                for j in range(N):
-                    A[b, m, i, j] = A[b, m, i, j] * f
+        eb = e[b]
+        r = rate_c[b]
+        for k in range(M * N):
+            cf[b, k] = cf[b, k] + r * (eb * ecf[b, k])
+        if shape:
+            r = rate_A[b]
+            for k in range(M * N * N):
+                Af[b, k] = Af[b, k] + r * (eb * eAf[b, k])
+        if scales:
+            r = rate_s[b]
+            for m in range(M):
+                logit[b, m] = logit[b, m] + r * (eb * elig_s[b, m])
 
 
 @numba.njit(**_JIT)
@@ -119,43 +114,53 @@ def spring_differences(c: np.ndarray, diff: np.ndarray) -> None:
 
 
 @numba.njit(**_JIT)
-def spring_exponent(diff: np.ndarray, sq: np.ndarray, own: bool, scale: np.ndarray, out: np.ndarray) -> None:
-    """out ← −|c_i − c_j|² / (2 r²), ``scale`` = 2 r² per row; the squared distances summed here from
-    ``diff`` with ``own`` (at most two axes: numpy's order on every CPU), else read from ``sq``."""
-    B, M, _, N = diff.shape
+def spring_exponent(c: np.ndarray, sq: np.ndarray, own: bool, scale: np.ndarray, packed: np.ndarray) -> None:
+    """−|c_i − c_j|² / (2 r²) for i ≤ j, row by row of the upper triangle, into ``packed`` (B, M(M+1)/2):
+    the matrix is symmetric to the bit (c_j − c_i is exactly −(c_i − c_j)), so ``exp`` need see only
+    half of it. ``scale`` = 2 r² per row; the squared distances are summed here with ``own`` (at most
+    two axes: numpy's order on every CPU), else read from ``sq``."""
+    B, M, N = c.shape
     for b in range(B):
+        k = 0
         for i in range(M):
-            for j in range(M):
+            for j in range(i, M):
                 if own:
                     d2 = 0.0
                     for n in range(N):
-                        d2 += diff[b, i, j, n] * diff[b, i, j, n]
+                        dn = c[b, i, n] - c[b, j, n]
+                        d2 += dn * dn
                 else:
                     d2 = sq[b, i, j]
-                out[b, i, j] = -d2 / scale[b]
+                packed[b, k] = -d2 / scale[b]
+                k += 1
 
 
 @numba.njit(**_JIT)
-def spring_pull(near: np.ndarray, diff: np.ndarray, out: np.ndarray) -> None:
+def spring_near(packed: np.ndarray, alive: np.ndarray, near: np.ndarray) -> None:
+    """near_ij = near_ji ← exp(−|c_i − c_j|²/(2 r²)) from the upper triangle ``packed`` (after ``exp``),
+    times [alive_i and alive_j]: only units both alive push each other."""
+    B, M, _ = near.shape
+    for b in range(B):
+        k = 0
+        for i in range(M):
+            for j in range(i, M):
+                v = packed[b, k] * (1.0 if alive[b, i] and alive[b, j] else 0.0)
+                near[b, i, j] = v
+                near[b, j, i] = v
+                k += 1
+
+
+@numba.njit(**_JIT)
+def spring_pull(near: np.ndarray, c: np.ndarray, out: np.ndarray) -> None:
     """out[b, i] ← Σ_j near_ij (c_i − c_j), term by term from zero (as ``einsum`` sums a strided axis)."""
-    B, M, _, N = diff.shape
+    B, M, N = c.shape
     for b in range(B):
         for i in range(M):
             for n in range(N):
                 acc = 0.0
                 for j in range(M):
-                    acc += near[b, i, j] * diff[b, i, j, n]
+                    acc += near[b, i, j] * (c[b, i, n] - c[b, j, n])
                 out[b, i, n] = acc
-
-
-@numba.njit(**_JIT)
-def spring_alive(near: np.ndarray, alive: np.ndarray) -> None:
-    """Only units both alive push each other: near ← near · [alive_i and alive_j]."""
-    B, M, _ = near.shape
-    for b in range(B):
-        for i in range(M):
-            for j in range(M):
-                near[b, i, j] = near[b, i, j] * (1.0 if alive[b, i] and alive[b, j] else 0.0)
 
 
 @numba.njit(**_JIT)
@@ -198,13 +203,27 @@ def equal_scales(alive: np.ndarray, out: np.ndarray) -> None:
 
 
 @numba.njit(**_JIT)
-def publish(active: np.ndarray, phi: np.ndarray, g: np.ndarray, recon: np.ndarray, recon_error: np.ndarray,
-            out_phi: np.ndarray, out_g: np.ndarray, out_recon: np.ndarray, out_error: np.ndarray) -> None:
-    """The active rows' φ, g, x̂ and |x − x̂|² into the output ports (the other rows keep theirs)."""
+def publish(active: np.ndarray, phi: np.ndarray, g: np.ndarray, c: np.ndarray, x: np.ndarray, own: bool,
+            recon: np.ndarray, recon_error: np.ndarray, out_phi: np.ndarray, out_g: np.ndarray,
+            out_recon: np.ndarray, out_error: np.ndarray) -> None:
+    """The active rows' φ, g, x̂ and |x − x̂|² into the output ports (the other rows keep theirs). With
+    ``own`` (two axes) x̂ = Σ_m φ_m c_m (a strided sum, term by term) and |x − x̂|² (two terms) are
+    computed here into ``recon`` and ``recon_error``, else they are given there."""
     B, M = phi.shape
+    N = recon.shape[1]
     for b in range(B):
         if not active[b]:
             continue
+        if own:
+            e2 = 0.0
+            for i in range(N):
+                acc = 0.0
+                for m in range(M):
+                    acc += phi[b, m] * c[b, m, i]
+                recon[b, i] = acc
+                err = x[b, i] - acc
+                e2 += err * err
+            recon_error[b] = e2
         for m in range(M):
             out_phi[b, m] = phi[b, m]
             out_g[b, m] = g[b, m]
@@ -278,21 +297,32 @@ def pairwise(a: np.ndarray, start: int, n: int) -> float:
 @numba.njit(**_JIT)
 def clamp(A: np.ndarray, cap: float, diagonal: bool) -> None:
     """Keep every axis of every field at least 1/cap wide: full fields scale each row of A by
-    min(1, cap / max(|row|, 1e-300)) (|row| as ``np.linalg.norm(A, axis=3)``), diagonal ones clip
-    the diagonal to [−cap, cap]."""
+    min(1, cap / max(|row|, 1e-300)) (|row| as ``np.linalg.norm(A, axis=3)``: the squares summed in
+    ``sum``'s order), diagonal ones clip the diagonal to [−cap, cap]. A row no longer than ``cap``
+    is left as it is: its factor is exactly 1 (a quotient of at least 1 rounds to at least 1)."""
     if diagonal:
         clamp_diagonal(A, cap)
         return
     B, M, N, _ = A.shape
     sq = np.empty(N)
-    norms = np.empty((B, M, N))
     for b in range(B):
         for m in range(M):
             for i in range(N):
+                if N < 8:  # pairwise's order below 8 terms: one by one
+                    total = 0.0
+                    for j in range(N):
+                        total += A[b, m, i, j] * A[b, m, i, j]
+                else:
+                    for j in range(N):
+                        sq[j] = A[b, m, i, j] * A[b, m, i, j]
+                    total = 0.0 + pairwise(sq, 0, N)
+                norm = np.sqrt(total)
+                if norm <= cap:
+                    continue
+                f = cap / max(norm, 1e-300) if norm == norm else norm
+                f = min(1.0, f) if f == f else f
                 for j in range(N):
-                    sq[j] = A[b, m, i, j] * A[b, m, i, j]
-                norms[b, m, i] = np.sqrt(0.0 + pairwise(sq, 0, N))
-    clamp_rows(A, norms, cap)
+                    A[b, m, i, j] = A[b, m, i, j] * f
 
 
 @numba.njit(**_JIT)

@@ -136,7 +136,7 @@ class ASE(Learner):
 
     def _learn(self, error: np.ndarray, ctx) -> None:
         """w ← w + α r̂ e on the active rows that have acted in this trial (eq. 2)."""
-        self._lr[...] = self.rate("lr", ctx)
+        self.rate("lr", ctx, self._lr)
         self._kernels.learn(self.w, self.trace, self._lr, error, ctx.active, self.has_prev)
 
     def step(self, x, ctx):

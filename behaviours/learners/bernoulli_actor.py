@@ -63,7 +63,7 @@ class BernoulliActor(Learner):
         self.seed_weights(self.w, self.params.initial)  # or s = w·φ = the rules' Sugeno output (thesis 4.3)
         self.trace = np.zeros((B, n))
         self.has_prev = np.zeros(B, bool)
-        self._lr, self._none = np.zeros(B), np.zeros(B)
+        self._lr, self._none, self._e = np.zeros(B), np.zeros(B), np.zeros(B)
         from .bernoulli_actor_kernels import act  # numba's import only once a unit is built (not to validate)
         from .trace_update_kernels import learn
 
@@ -72,12 +72,14 @@ class BernoulliActor(Learner):
     def step(self, x, ctx):
         phi, out, active = x["features"], self.out, ctx.active
         if ctx.learn:
-            self._lr[...] = self.rate("lr", ctx)
+            self.rate("lr", ctx, self._lr)
             self._kernels.learn(self.w, self.trace, self._lr, x["error"], active, self.has_prev)
-        p = 1.0 / (1.0 + np.exp(-np.einsum("bi,bi->b", self.w, phi)))
+        e = np.einsum("bi,bi->b", self.w, phi, out=self._e)
+        np.negative(e, out=e)
+        np.exp(e, out=e)  # p = σ(w·φ) = 1 / (1 + e), in the kernel
         stochastic = not ctx.deterministic
         draw = self.rng.uniform(1, active)[:, 0] if stochastic else self._none
         # y ~ Bernoulli(p); ē ← λ ē + (y − p) φ; the outputs and credit (y − p) w, in the active rows
-        self._kernels.act(p, draw, stochastic, self.params.trace, phi, self.w, active, self.trace, self.has_prev,
+        self._kernels.act(e, draw, stochastic, self.params.trace, phi, self.w, active, self.trace, self.has_prev,
                           out["action"], out["p"], out["credit"])
         return out

@@ -13,21 +13,22 @@ import numpy as np
 
 
 @numba.njit(cache=True, nogil=True)
-def act(p: np.ndarray, draw: np.ndarray, stochastic: bool, decay: float, phi: np.ndarray, w: np.ndarray,
+def act(e: np.ndarray, draw: np.ndarray, stochastic: bool, decay: float, phi: np.ndarray, w: np.ndarray,
         active: np.ndarray, trace: np.ndarray, has_prev: np.ndarray, action: np.ndarray, prob: np.ndarray,
         credit: np.ndarray) -> None:
-    """In the active rows: y = [draw < p] (or [p ≥ ½]), ē ← λ ē + (y − p) φ, the outputs y, p and
-    credit (y − p) w."""
+    """In the active rows, with ``e`` = exp(−w·φ): p = 1 / (1 + e), y = [draw < p] (or [p ≥ ½]),
+    ē ← λ ē + (y − p) φ, the outputs y, p and credit (y − p) w."""
     B, n = trace.shape
     for b in range(B):
         if not active[b]:
             continue
-        up = draw[b] < p[b] if stochastic else p[b] >= 0.5
+        p = 1.0 / (1.0 + e[b])
+        up = draw[b] < p if stochastic else p >= 0.5
         y = 1.0 if up else 0.0
-        score = y - p[b]
+        score = y - p
         for i in range(n):
             trace[b, i] = trace[b, i] * decay + score * phi[b, i]
             credit[b, i] = score * w[b, i]
         action[b] = y
-        prob[b] = p[b]
+        prob[b] = p
         has_prev[b] = True

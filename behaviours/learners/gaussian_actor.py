@@ -147,9 +147,9 @@ class GaussianActor(Learner):
     def _learn(self, e: np.ndarray, ctx: StepContext) -> None:
         """W += α_μ (e − b) ē_μ,  S += α_σ (e − b) ē_σ, in the active rows that acted last tick."""
         p = self.params
-        self._lr_mean[...] = self.rate("lr_mean", ctx)
+        self.rate("lr_mean", ctx, self._lr_mean)
         if p.sigma.learn:
-            self._lr_sigma[...] = self.rate("lr_sigma", ctx)
+            self.rate("lr_sigma", ctx, self._lr_sigma)
         self._kernels.learn(self.w, self.s, self.trace_mu, self.trace_sigma, e, p.bias, self._lr_mean,
                             self._lr_sigma, p.sigma.learn, p.sigma.min, p.sigma.max, ctx.active, self.has_prev)
 

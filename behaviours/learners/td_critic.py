@@ -129,7 +129,7 @@ class TDCritic(Learner):
             mode = k.LEARN_NONE
         else:
             mode = k.LEARN_STEP if p.update == "step" else k.LEARN_DEFER
-            self._lr[...] = self.rate("lr", ctx)
+            self.rate("lr", ctx, self._lr)
         # e_TD(t+1) = r(t+1) + γV(t|t+1) − V(t|t) (eq. 2.3.8); Δv = α e_TD ē(t) (eq. 2.3.11)
         k.td_error_and_update(v, x["reward"], done, ctx.active, self.has_prev, self.prev_value, p.gamma,
                               self._lr, mode, self.trace, self.w, self.pending, out["td_error"],

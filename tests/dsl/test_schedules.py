@@ -41,3 +41,12 @@ def test_exponential_and_constant():
     assert s.at(np.array([0, 1000, 5000])) == pytest.approx([0.5, 0.005, 0.005], rel=1e-12)
     assert s.at(500) == pytest.approx(0.05, rel=1e-12)
     assert Schedule(start=0.3).at(np.arange(4)) == 0.3
+
+
+@pytest.mark.parametrize("spec", [{"kind": "constant", "start": 0.3},
+                                  {"kind": "linear", "start": 0.5, "end": 0.1, "over": 100},
+                                  {"kind": "exponential", "start": 0.5, "end": 0.1, "over": 100}])
+def test_out_receives_the_values_a_plain_call_returns(spec):
+    s, t = Schedule(**spec), np.array([0, 30, 100, 250])
+    out = np.full(4, np.nan)
+    assert s.at(t, out) is out and np.array_equal(out, np.broadcast_to(s.at(t), (4,)))

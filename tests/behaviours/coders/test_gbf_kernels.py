@@ -68,6 +68,22 @@ def test_spring_is_numpys_to_the_bit(B, M, N):
 
 
 @pytest.mark.parametrize(("B", "M", "N"), SHAPES)
+def test_published_outputs_are_numpys_to_the_bit(B, M, N):
+    mod, rng = coder(B, M, N, seed=5 + B)
+    x, active = rng.uniform(size=(B, N)), rng.uniform(size=B) < 0.7
+    for port in ("phi", "g", "recon", "recon_error"):
+        mod.out[port][:] = 9.0
+    f = mod.forward(x)
+    mod._publish(f, x, active)
+    recon = np.einsum("bm,bmn->bn", f["phi"], mod.c)
+    err = x - recon
+    wants = {"phi": f["phi"], "g": f["g"], "recon": recon, "recon_error": np.einsum("bn,bn->b", err, err)}
+    for port, want in wants.items():
+        got = mod.out[port]
+        assert np.array_equal(got[active], want[active]) and (got[~active] == 9.0).all(), port
+
+
+@pytest.mark.parametrize(("B", "M", "N"), SHAPES)
 def test_published_parameters_and_clamp_are_numpys_to_the_bit(B, M, N):
     mod, _ = coder(B, M, N, seed=3)
     mod._publish_params()

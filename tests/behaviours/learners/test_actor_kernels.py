@@ -95,11 +95,12 @@ def test_gaussian_act(stochastic):
 @pytest.mark.parametrize("stochastic", [True, False])
 def test_bernoulli_act(stochastic):
     rng = np.random.default_rng(9)
-    p, draw = rng.uniform(size=B), rng.uniform(size=B)
+    s, draw = rng.normal(size=B) * 3, rng.uniform(size=B)
     phi, w, trace = rng.normal(size=(B, N)), rng.normal(size=(B, N)), rng.normal(size=(B, N))
     active, _ = masks(rng)
     tr, has, outs = trace.copy(), np.zeros(B, bool), [np.full(B, 9.0), np.full(B, 9.0), np.full((B, N), 9.0)]
-    bernoulli_actor_kernels.act(p, draw, stochastic, 0.6, phi, w, active, tr, has, *outs)
+    bernoulli_actor_kernels.act(np.exp(-s), draw, stochastic, 0.6, phi, w, active, tr, has, *outs)
+    p = 1.0 / (1.0 + np.exp(-s))
     y = ((draw < p) if stochastic else (p >= 0.5)).astype(float)
     want = trace * np.where(active, 0.6, 1.0)[:, None]
     np.add(want, (y - p)[:, None] * phi, out=want, where=active[:, None])
