@@ -206,9 +206,8 @@ class GBF(Learner):
 
         # the functions, not the module, so that a coder can still be deep-copied or pickled
         self._kernels = SimpleNamespace(**{name: getattr(gbf_kernels, name) for name in (
-            "learn", "clamp", "store", "spring_differences", "spring_exponent", "spring_near", "spring_pull",
-            "spring_step", "activations",
-            "normalise", "publish", "publish_params")})
+            "learn", "clamp", "activations", "normalise", "store", "publish", "publish_params",
+            "spring_differences", "spring_exponent", "spring_near", "spring_pull", "spring_step")})
         self._no_scale = np.zeros((B, M))
         self._rates = {name: np.zeros(B) for name in ("lr_centre", "lr_shape", "lr_scale")}
         # scratch, so that a tick allocates little: the forward pass, and what end_trial's update lacks
