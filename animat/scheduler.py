@@ -30,6 +30,7 @@ no validation and builds no dicts: ports are preallocated arrays wired at build.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -153,6 +154,11 @@ class Simulation:
         self.truncated = z(bool)
         self.events = {e: z() for e in self.world.events}
         self.streaks = [z() for _ in range(max((len(p.stops) for p in self.phases), default=0))]
+        # scratch for a trial end, over the ended rows (the recorder copies what it keeps)
+        self._end_buf = {c: z(dtype) for c, dtype in (("rows", np.int64), ("truncated", bool), ("trial", np.int64),
+                                                       ("run", np.int64), ("steps", np.int64), ("ret", np.float64),
+                                                       ("done_in_phase", np.int64), ("finished", bool))}
+        self._compiled = None
         self.interrupt = False
         self.progress = None  # callable(trials_done_delta, ticks_delta) or None
         self.failure: str | None = None  # why the run stopped: a port became NaN or inf
@@ -219,6 +225,15 @@ class Simulation:
             c.learn = ph.learn and name not in self._frozen and name not in ph.frozen
             c.deterministic = ph.deterministic
 
+    def _kernels(self) -> SimpleNamespace:
+        """The compiled bookkeeping of trial ends (numba's import when a run starts, not to validate)."""
+        if self._compiled is None:
+            from . import scheduler_kernels as k
+
+            self._compiled = SimpleNamespace(ended_rows=k.ended_rows, close_trials=k.close_trials,
+                                             stop_streak=k.stop_streak, clear_rows=k.clear_rows)
+        return self._compiled
+
     def _reset_rows(self, mask: np.ndarray, idx: np.ndarray | None = None) -> None:
         """Start a trial in the rows of ``mask`` (``idx``: the same rows as indices, when known)."""
         if self.phases[self.phase].streams == "trial":
@@ -231,9 +246,7 @@ class Simulation:
             idx = mask.nonzero()[0]
         for buf in self.prev.values():
             buf[idx] = 0
-        self.steps[idx] = 0
-        self.ret[idx] = 0.0
-        self.truncated[idx] = False
+        self._kernels().clear_rows(idx, self.steps, self.ret, self.truncated)
         for c in self.events.values():
             c[idx] = 0
 
@@ -302,20 +315,18 @@ class Simulation:
         return True
 
     def _end_trials(self, ended: np.ndarray, ph: Phase) -> None:
-        ctx = self.ctx
-        idx = ended.nonzero()[0]
-        truncated = np.logical_not(self.world.out["done"][idx])
-        self.truncated[idx] = truncated
+        ctx, k, buf = self.ctx, self._kernels(), self._end_buf
+        n = k.ended_rows(ended, self.world.out["done"], self.truncated, buf["rows"], buf["truncated"])
+        idx, truncated = buf["rows"][:n], buf["truncated"][:n]
         for end_trial, hook_ctx in self._end_trial_hooks:
             end_trial(ended, hook_ctx)
-        trial = self.trial_in_phase[idx]
-        self.recorder.on_trial_end(TrialEnd(
-            idx, self.labels[idx], self.phase, trial, self.steps[idx], self.ret[idx], truncated,
-            {e: c[idx] for e, c in self.events.items()}))
-        done_in_phase = trial + 1  # trials each ended row has now run in this phase
-        self.trial_in_phase[idx] = done_in_phase
-        ctx.trial[idx] += 1
-        finished = done_in_phase >= ph.trials
+        # the record's columns, then one more trial counted (the record keeps the trial that ended)
+        trial, run, steps, ret, done_in_phase, finished = (buf[c][:n] for c in (
+            "trial", "run", "steps", "ret", "done_in_phase", "finished"))
+        k.close_trials(idx, ph.trials, self.trial_in_phase, ctx.trial, self.labels, self.steps, self.ret, trial,
+                       run, steps, ret, done_in_phase, finished)
+        self.recorder.on_trial_end(TrialEnd(idx, run, self.phase, trial, steps, ret, truncated,
+                                            {e: c[idx] for e, c in self.events.items()}))
         for i, stop in enumerate(ph.stops):
             if stop.metric == "trials":
                 v = done_in_phase
@@ -323,20 +334,18 @@ class Simulation:
                 v = self.recorder.last(self._stop_source[stop.metric])
             else:
                 v = self.port_array_scalar(stop.port)[idx]
-            cond = v < stop.below if stop.below is not None else v > stop.above
-            streak = self.streaks[i]
-            run_of = np.where(cond, streak[idx] + 1, 0)  # successive trials meeting the criterion
-            streak[idx] = run_of
-            finished |= run_of >= stop.for_trials
+            below = stop.below is not None
+            k.stop_streak(v, below, stop.below if below else stop.above, stop.for_trials, idx, self.streaks[i],
+                          finished)
         if self.progress is not None:  # trials skipped by a stop criterion count as done
             skipped = int((ph.trials - done_in_phase)[finished].sum())
-            self.progress(len(idx) + skipped, 0)
+            self.progress(n + skipped, 0)
         done_now = np.count_nonzero(finished)
         if not done_now:  # the common case: every ended row goes on to its next trial
             self._reset_rows(ended, idx)
             return
         ctx.active[idx[finished]] = False
-        if done_now < len(finished):
+        if done_now < n:
             rows = idx[~finished]
             cont = np.zeros(self.B, bool)
             cont[rows] = True

@@ -52,9 +52,12 @@ class Schedule(BaseModel):
     def now(self, ctx, out: np.ndarray | None = None) -> float | np.ndarray:
         """The value for each run at this tick (``ctx``: the step context's counters), written into
         ``out`` (B,) when given."""
-        if self.kind == "constant" and out is None:
+        if self.kind != "constant":
+            return self.at(ctx.count(self.per), out)
+        if out is None:
             return self.start
-        return self.at(ctx.count(self.per), out)
+        out[...] = self.start
+        return out
 
     def bounds(self) -> tuple[float, float]:
         vals = [self.start] + ([] if self.end is None else [self.end])
