@@ -226,12 +226,13 @@ class Simulation:
             c.deterministic = ph.deterministic
 
     def _kernels(self) -> SimpleNamespace:
-        """The compiled bookkeeping of trial ends (numba's import when a run starts, not to validate)."""
+        """The compiled bookkeeping of ticks and trial ends (numba's import when a run starts, not to validate)."""
         if self._compiled is None:
             from . import scheduler_kernels as k
 
-            self._compiled = SimpleNamespace(ended_rows=k.ended_rows, close_trials=k.close_trials,
-                                             stop_streak=k.stop_streak, clear_rows=k.clear_rows)
+            self._compiled = SimpleNamespace(**{name: getattr(k, name) for name in (
+                "trial_ends", "advancing", "count_transition", "ended_rows", "close_trials", "stop_streak",
+                "clear_rows")})
         return self._compiled
 
     def _reset_rows(self, mask: np.ndarray, idx: np.ndarray | None = None) -> None:
@@ -261,8 +262,7 @@ class Simulation:
         progress, ticks0 = self.progress, self.ticks
         ended, advance = np.zeros(self.B, bool), np.zeros(self.B, bool)
         cut = world.out.get("truncated", np.zeros(self.B, bool))  # a world's own time limit (Gymnasium's)
-        from . import scheduler_kernels as k  # numba's import when a run starts (not to validate)
-
+        k = self._kernels()
         check_at = self.ticks + GUARD_EVERY
         while np.count_nonzero(active):  # count_nonzero: a C call, where .any() goes through Python
             for step, x, c in plan:

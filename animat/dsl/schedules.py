@@ -7,6 +7,7 @@ so runs that advance at different speeds anneal independently.
 
 from __future__ import annotations
 
+import functools
 from typing import Annotated, Any, Literal
 
 import numpy as np
@@ -41,7 +42,9 @@ class Schedule(BaseModel):
             start = self.start  # a float, or one value per row (animat/row_params.py)
             per_row = isinstance(start, np.ndarray)
             _linear()(0.0 if per_row else start, start if per_row else _ONE_START, self.end, self.over, rows, dest)
-            return dest if rows is t else dest.reshape(np.shape(t)) if np.ndim(t) else float(dest[0])
+            if rows is t:
+                return dest
+            return float(dest[0]) if np.ndim(t) == 0 else dest.reshape(np.shape(t))
         frac = np.minimum(np.asarray(t, dtype=float) / self.over, 1.0)
         value = self.start * (self.end / self.start) ** frac
         if out is None:
@@ -52,12 +55,9 @@ class Schedule(BaseModel):
     def now(self, ctx, out: np.ndarray | None = None) -> float | np.ndarray:
         """The value for each run at this tick (``ctx``: the step context's counters), written into
         ``out`` (B,) when given."""
-        if self.kind != "constant":
-            return self.at(ctx.count(self.per), out)
-        if out is None:
+        if self.kind == "constant" and out is None:
             return self.start
-        out[...] = self.start
-        return out
+        return self.at(ctx.count(self.per), out)
 
     def bounds(self) -> tuple[float, float]:
         vals = [self.start] + ([] if self.end is None else [self.end])
@@ -65,16 +65,14 @@ class Schedule(BaseModel):
 
 
 _ONE_START = np.empty(0)  # no per-row starts: the schedule's one start serves every row
-_KERNEL: list = []
 
 
+@functools.cache
 def _linear():
     """The compiled linear schedule, imported on first use (validating a file never imports numba)."""
-    if not _KERNEL:
-        from .schedules_kernels import linear
+    from .schedules_kernels import linear
 
-        _KERNEL.append(linear)
-    return _KERNEL[0]
+    return linear
 
 
 _FORMS = "a number, {linear: [start, end], over: N} or {exponential: [start, end], over: N}"

@@ -208,7 +208,7 @@ class GBF(Learner):
         self._kernels = SimpleNamespace(**{name: getattr(gbf_kernels, name) for name in (
             "learn", "clamp", "activations", "normalise", "store", "publish", "publish_params",
             "spring_differences", "spring_exponent", "spring_near", "spring_pull", "spring_step")})
-        self._no_scale = np.zeros((B, M))
+        self._no_scale = np.zeros((B, M))  # zeros: ln p̂ without scales, and the credit end_trial lacks
         self._rates = {name: np.zeros(B) for name in ("lr_centre", "lr_shape", "lr_scale")}
         # scratch, so that a tick allocates little: the forward pass, and what end_trial's update lacks
         self._d, self._Ad, self._hd = np.zeros((B, M, N)), np.zeros((B, M, N)), np.zeros((B, M, N))
