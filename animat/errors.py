@@ -26,9 +26,25 @@ def dotted(path: Sequence) -> str:
 
 
 def suggest(name: str, candidates: Iterable[str]) -> str:
-    """``"; did you mean 'x'?"`` for the nearest candidate, or ``""``."""
-    close = difflib.get_close_matches(str(name), sorted(set(candidates)), n=1, cutoff=0.6)
+    """``"; did you mean 'x'?"`` for the nearest candidate, or ``""``: the one a single edit (a letter
+    added, dropped, changed, or two swapped) away where there is one (among names of two letters or
+    more: any letter is one edit from any other), else difflib's closest match (a single edit of a
+    two-letter name, ``lx`` for ``lr``, is below difflib's cutoff)."""
+    name, pool = str(name), sorted(set(map(str, candidates)))
+    one = [c for c in pool if c != name and min(len(c), len(name)) > 1 and _one_edit(name, c)]
+    close = difflib.get_close_matches(name, one or pool, n=1, cutoff=0.0 if one else 0.6)
     return f"; did you mean '{close[0]}'?" if close else ""
+
+
+def _one_edit(a: str, b: str) -> bool:
+    """``a`` and ``b`` differ by one insertion, deletion, substitution or swap of neighbours."""
+    if abs(len(a) - len(b)) > 1:
+        return False
+    i = next((k for k, (x, y) in enumerate(zip(a, b)) if x != y), min(len(a), len(b)))
+    if len(a) == len(b):
+        return a[i + 1:] == b[i + 1:] or (a[i + 2:] == b[i + 2:] and a[i:i + 2] == b[i:i + 2][::-1])
+    longer, shorter = (a, b) if len(a) > len(b) else (b, a)
+    return longer[i + 1:] == shorter[i:]
 
 
 @dataclass(frozen=True)

@@ -83,6 +83,7 @@ class Document:
     data: Any
     values: dict[Path, Mark] = field(default_factory=dict)
     keys: dict[Path, Mark] = field(default_factory=dict)
+    created: dict[Path, list[str]] = field(default_factory=dict)  # mappings a --set made: path -> the siblings
 
     def where(self, path: Path, key: bool = False) -> Mark:
         """Position of ``path`` (its key when ``key``), else of its nearest ancestor."""
@@ -103,7 +104,7 @@ class Document:
         return Problem(file, line, col, dotted(path), message)
 
     def copy(self) -> Document:
-        return Document(self.file, copy.deepcopy(self.data), dict(self.values), dict(self.keys))
+        return Document(self.file, copy.deepcopy(self.data), dict(self.values), dict(self.keys), dict(self.created))
 
 
 def _mark(file: str, node: yaml.Node) -> Mark:
@@ -398,6 +399,8 @@ def apply_overrides(doc: Document, overrides: list[str]) -> Document:
             if isinstance(node, dict):
                 if part not in node:
                     created.append(tuple(parts[: i + 1]))
+                    if isinstance(part, str) and created[-1] not in doc.created:
+                        doc.created[created[-1]] = [str(k) for k in node]
                 node = node.setdefault(part, {})
             elif isinstance(node, list) and isinstance(part, int) and part < len(node):
                 node = node[part]

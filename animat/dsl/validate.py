@@ -121,6 +121,35 @@ def _yaml(v: Any) -> str:
 
 def validate(doc: Document, axes: list[str] | None = None) -> Scenario:
     """Validate a document; ``axes`` are the sweep axes when ``doc`` is one cell of a sweep."""
+    try:
+        return _validate(doc, axes)
+    except ScenarioError as exc:
+        if not doc.created:
+            raise
+        raise ScenarioError(_created_by_typo(exc.problems, doc)) from None
+
+
+def _created_by_typo(problems: list[Problem], doc: Document) -> list[Problem]:
+    """A ``--set`` whose path names a key that does not exist makes a new mapping there
+    (``agent.modules.critc.lr=0.1`` makes a module ``critc``); where an existing key is a close
+    match, the problems inside the new mapping become one that names the typo and the nearest name."""
+    out = list(problems)
+    for path, siblings in doc.created.items():
+        prefix = dotted(path)
+        inside = [p for p in out if p.path == prefix or p.path.startswith((prefix + ".", prefix + "["))]
+        hint = suggest(str(path[-1]), siblings)
+        if not inside or not hint or any(p.path == prefix and "did you mean" in p.message for p in inside):
+            continue  # nothing wrong inside, nothing near, or the schema already named the typo
+        first = inside[0]
+        file, line, col = doc.where(path, key=True)
+        out = [p for p in out if p not in inside]
+        parent = dotted(path[:-1]) if len(path) > 1 else "the scenario"
+        out.append(Problem(file, line, col, prefix, f"no key '{path[-1]}' in {parent}{hint} (as a new key: "
+                           f"{first.path}: {first.message})"))
+    return out
+
+
+def _validate(doc: Document, axes: list[str] | None) -> Scenario:
     problems: list[Problem] = []
     if not isinstance(doc.data, dict):
         raise ScenarioError([doc.problem((), "expected a mapping of scenario keys (name, world, agent, ...)")])
