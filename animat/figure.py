@@ -23,9 +23,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, ClassVar
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from .errors import Problem, suggest
+from .rundir import name_problem
 
 
 @dataclass
@@ -76,10 +77,24 @@ class Figure(BaseModel):
 
     kind: str
     title: str = ""
-    file: str | None = Field(None, description="file name in figures/ (default NN-kind-metric.png)")
+    file: str | None = Field(None, description="a plain file name ending in .png, written in the run "
+                             "directory's figures/ (default NN-kind-metric.png)")
 
     source: ClassVar[str] = "table"  # table | summary | probes | run_dir (see the module docstring)
     type_name: ClassVar[str] = ""
+
+    @field_validator("file")
+    @classmethod
+    def _plain_png(cls, v: str | None) -> str | None:
+        """A figure is written in figures/ and nowhere else: no folder, no ``..``, no absolute path."""
+        if v is None:
+            return v
+        why = name_problem(v)
+        if why is not None:
+            raise ValueError(f"{why} (figures are written in the run directory's figures/)")
+        if not v.lower().endswith(".png"):
+            raise ValueError("a figure file is a PNG: its name ends in .png")
+        return v
 
     def check(self, ctx: FigureContext) -> None:
         """Report what this figure asks for that the scenario does not have (``ctx.problem``)."""

@@ -48,15 +48,60 @@ _UMASK = os.umask(0)
 os.umask(_UMASK)
 
 
+def name_problem(name: str) -> str | None:
+    """Why ``name`` cannot name a file of a run directory's folder (``None`` when it can): it must be
+    one plain file name, so that the file lies in that folder whatever the name says."""
+    if not isinstance(name, str) or not name:
+        return "an empty name"
+    if "\x00" in name:
+        return "a NUL character in the name"
+    if "/" in name or "\\" in name or (os.altsep and os.altsep in name):
+        return "a folder in the name ('/' or '\\'): give a plain file name"
+    if name in (".", ".."):
+        return f"'{name}' is a folder, not a file name"
+    if name.startswith("."):
+        return "a name starting with '.' (hidden, and the run directory's own temporary files start so)"
+    if len(name.encode("utf-8", "surrogateescape")) > 255:
+        return "longer than 255 bytes (a file system's limit)"
+    return None
+
+
+def inside(folder: Path, name: str) -> Path:
+    """``folder / name`` for a plain file name (:func:`name_problem`); any other name (absolute, with
+    ``..`` or a folder in it) is a :class:`RunDirError`: nothing is written outside ``folder``."""
+    why = name_problem(name)
+    if why is not None:
+        raise RunDirError(f"{Path(folder) / str(name)!s}: refused: {why}")
+    return Path(folder) / name
+
+
+def shown(text: str) -> str:
+    """``text`` as it can be printed and written as UTF-8: a file name's bytes that are not UTF-8
+    (Python holds them as lone surrogates) become ``\\xNN`` escapes."""
+    try:
+        return text.encode("utf-8", "surrogateescape").decode("utf-8", "backslashreplace")
+    except UnicodeEncodeError:  # a surrogate no file name gives: as \\udNNN
+        return text.encode("utf-8", "backslashreplace").decode("utf-8")
+
+
+def _utf8(text: str) -> bytes:
+    try:
+        return text.encode("utf-8")
+    except UnicodeEncodeError:
+        return shown(text).encode("utf-8")
+
+
 def atomic_write(path: Path, data: str | bytes) -> None:
     """Write ``path`` whole or not at all: a temporary file beside it, then a rename. On any
-    failure (a full disk, an interrupt) the temporary file is removed and the old file kept."""
+    failure (a full disk, an interrupt) the temporary file is removed and the old file kept.
+    Text is written as UTF-8; a file name's non-UTF-8 bytes in it are written as ``\\xNN`` escapes
+    (:func:`shown`)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
     try:
         with os.fdopen(fd, "wb") as fh:
-            fh.write(data.encode("utf-8") if isinstance(data, str) else data)
+            fh.write(_utf8(data) if isinstance(data, str) else data)
         os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes 0600; results are for sharing
         os.replace(tmp, path)
     except BaseException:

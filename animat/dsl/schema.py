@@ -119,6 +119,17 @@ class MetricSpec(Strict):
     last: int | None = Field(None, ge=1, description="only the last N trials (of the phase) each run recorded")
     criterion: float | None = Field(None, description="summary trials_to / steps_to: the value a trial must reach")
 
+    @field_validator("name")
+    @classmethod
+    def _plain_name(cls, v: str) -> str:
+        """A metric's name may become a file name (a figure's default NN-kind-metric.png): a plain name."""
+        from ..rundir import name_problem
+
+        why = name_problem(v)
+        if why is not None:
+            raise ValueError(f"a metric name may name a figure file in the run directory: {why}")
+        return v
+
     @model_validator(mode="after")
     def _source(self) -> MetricSpec:
         given = [k for k in ("port", "rms", "event", "column") if getattr(self, k) is not None]
@@ -247,3 +258,5 @@ class ScenarioSpec(Strict):
     quick: dict[str, Any] = Field(default_factory=dict, description="overrides for --quick runs")
     tune: TuneSpec | None = Field(None, description="animat tune: a search space, objective and budget "
                                   "(docs/tuning.md); animat run ignores it")
+    warnings: Literal["show", "ignore"] = Field("show", description="ignore: print none of this scenario's "
+                                                "warnings (what is legal but probably a mistake)")

@@ -17,6 +17,7 @@ def draw_figures(scenario, merged: dict, summary: dict, figdir: Path, probes: di
 
     matplotlib.use("Agg")
     from ..registry import FIGURES
+    from ..rundir import inside
 
     figures = list(scenario.figures)
     if not figures and not scenario.cells:
@@ -28,7 +29,7 @@ def draw_figures(scenario, merged: dict, summary: dict, figdir: Path, probes: di
     for i, f in enumerate(figures):
         name = f.file or f.default_file(i)
         try:
-            f.draw(scenario, sources[f.source], figdir / name)
+            f.draw(scenario, sources[f.source], inside(figdir, name))  # a plain name: nothing outside figures/
         except Exception as exc:
             print(f"animat: figure {name} was not drawn: {type(exc).__name__}: {exc}", file=sys.stderr)
             continue
