@@ -13,7 +13,7 @@ from pathlib import Path
 
 import typer
 
-from animat.cli import explain, fuzzy, tune
+from animat.cli import explain, fuzzy, tune, validate
 from animat.cli.common import fail, load, open_run_dir, stop
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
@@ -22,6 +22,7 @@ app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=N
 app.add_typer(fuzzy.app, name="fuzzy")  # animat fuzzy check | plot | extract (cli/fuzzy.py)
 app.command()(explain.explain)  # animat explain FILE [--run DIR --trial K --tick T] (cli/explain.py)
 app.command(name="tune")(tune.tune)  # animat tune FILE [--variants A B ...] (cli/tune.py)
+app.command(name="validate")(validate.validate)  # animat validate FILE: a scenario, tuning or rule file
 
 SET_HELP = "Override a value: path.to.key=value (repeatable)."
 BACKEND_HELP = "Where jobs run: local (processes on this machine) or ray (docs/scaling.md)."
@@ -296,20 +297,6 @@ def sweep(
     scenario = _load(file, sets, quick)
     source = {"file": str(file), "text": _text(file), "sets": sets, "quick": quick}
     _execute(scenario, source, out, None, workers, batch, quiet, not no_figures, backend, address)
-
-
-@app.command()
-def validate(
-    file: Path = typer.Argument(..., help="Scenario YAML file."),
-    set_: list[str] = typer.Option([], "--set", help=SET_HELP),
-) -> None:
-    """Check a scenario (schema, params, wiring, shapes) without running it."""
-    s = _load(file, set_, False)
-    cells = f", {len(s.cells)} sweep cells" if s.cells else ""
-    runs = f"{s.spec.runs} run{'s' if s.spec.runs != 1 else ''}"
-    mods = f"{len(s.graph.order)} module{'s' if len(s.graph.order) != 1 else ''}"
-    typer.echo(f"{file}: ok — {mods} ({', '.join(s.graph.order)}), "
-               f"world {s.spec.world.type}, {runs}{cells}")
 
 
 @app.command()

@@ -260,3 +260,5 @@ class ScenarioSpec(Strict):
                                   "(docs/tuning.md); animat run ignores it")
     warnings: Literal["show", "ignore"] = Field("show", description="ignore: print none of this scenario's "
                                                 "warnings (what is legal but probably a mistake)")
+    warnings: Literal["show", "ignore"] = Field("show", description="ignore: print none of this scenario's "
+                                                "warnings (what is legal but probably a mistake)")

@@ -186,6 +186,6 @@ def test_a_key_that_looks_like_a_validator_tag_is_reported():
     """Found by tests/test_fuzz.py: a key with '[' in it was taken for a pydantic tag (IndexError)."""
     assert problems("'[': null\n")[-1] == (
         "s.yaml:1:1: [: unknown key '[' (expected one of: name, about, seed, runs, world, agent, schedule, metrics, "
-        "expect, sweep, plugins, record, figures, quick, tune)")
+        "expect, sweep, plugins, record, figures, quick, tune, warnings)")
     assert problems(BASE.replace("states: 5}", "states: 5, 'a[0]': 1}")) == [
         "s.yaml:3:39: world.a[0]: unknown key 'a[0]' (expected one of: states, left, right, training_set, max_walk)"]
