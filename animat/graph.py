@@ -174,6 +174,7 @@ def _infer_shapes(modules: dict, order: list[str], sources: dict, shapes: dict, 
     dims: dict[str, dict[str, int]] = {}
     in_shapes: dict[str, dict[str, tuple]] = {n: {} for n in modules}
     pending = list(order)
+    failed: set[str] = set()  # modules whose inputs had a shape error, reported
     while pending:
         progressed = False
         for name in list(pending):
@@ -182,6 +183,7 @@ def _infer_shapes(modules: dict, order: list[str], sources: dict, shapes: dict, 
             binding, conflict = _bind(name, mod, known, sources[name], at, MODULES_PATH)
             problems.extend(conflict)
             if conflict:
+                failed.add(name)
                 pending.remove(name)
                 progressed = True
                 continue
@@ -202,11 +204,26 @@ def _infer_shapes(modules: dict, order: list[str], sources: dict, shapes: dict, 
                     shapes[(name, port)] = shp
                     dtypes[(name, port)] = mod.outputs[port].dtype
         if not progressed:
+            blocked = _downstream(failed, pending, sources)  # waiting on an error already reported: said once
             for name in pending:
-                problems.append(at(MODULES_PATH + (name,), f"cannot infer the shapes of {name}'s ports "
-                                   "(its inputs depend on its own outputs)"))
+                if name not in blocked:
+                    problems.append(at(MODULES_PATH + (name,), f"cannot infer the shapes of {name}'s ports "
+                                       "(its inputs depend on its own outputs)"))
             break
     return dims, in_shapes, problems
+
+
+def _downstream(failed: set[str], pending: list[str], sources: dict) -> set[str]:
+    """The modules of ``pending`` that read, directly or through others, a module in ``failed``."""
+    blocked = set(failed)
+    grew = True
+    while grew:
+        grew = False
+        for name in pending:
+            if name not in blocked and any(r.module in blocked for r in sources[name].values()):
+                blocked.add(name)
+                grew = True
+    return blocked
 
 
 def _module_checks(modules: dict, order: list[str], sources: dict, dims: dict, at) -> list[Problem]:
