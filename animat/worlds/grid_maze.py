@@ -4,8 +4,10 @@ Description
     Each token of ``layout`` is a cell (an intersection); neighbouring open cells
     are joined by paths. At each tick the agent takes one path: north, east, south
     or west (actions 0–3). ``A`` is the start, ``G`` a goal (entering it ends the
-    trial), ``H`` a hazard (entering it is punished; the trial goes on), ``#`` a
-    wall (no paths lead into it) and ``.`` an open cell::
+    trial), ``H`` a hazard (entering it is punished; the trial goes on), ``C`` a
+    cliff (entering it is punished with ``rewards.cliff`` and sends the agent back
+    to the start; counted as a ``hazard`` event: the cliff walk of Sutton & Barto
+    2018, example 6.6), ``#`` a wall (no paths lead into it) and ``.`` an open cell::
 
         layout:
           - "A . . . . ."
@@ -21,10 +23,10 @@ Commands
 
 Outputs
     ============  ===========  ===============================================
-    cell          int          row·cols + col of the current cell
+    cell          int          row·cols + col of the current cell (the start after a cliff)
     onehot        (cells,)     one-hot code of ``cell``
     allowed       (4,) bool    which of N, E, S, W lead somewhere
-    reward        float        ``rewards.goal`` / ``.hazard`` on entering, else ``.step``
+    reward        float        ``rewards.goal`` / ``.hazard`` / ``.cliff`` on entering, else ``.step``
     done          bool         a goal was entered
     truncated     bool         ``limit`` transitions without reaching a goal
     goal, hazard, timeout      events of this tick (counted per trial)
@@ -43,7 +45,7 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator
 from ..module import In, Out, Params, world
 from .base import World
 
-SYMBOLS = {".": "open", "A": "start", "G": "goal", "H": "hazard", "#": "wall"}
+SYMBOLS = {".": "open", "A": "start", "G": "goal", "H": "hazard", "C": "cliff", "#": "wall"}
 STEPS = ((-1, 0), (0, 1), (1, 0), (0, -1))  # N, E, S, W as (row, col)
 
 
@@ -52,11 +54,12 @@ class MazeRewards(BaseModel):
     goal: float = Field(1.0, description="reward for entering a goal")
     hazard: float = Field(-1.0, description="reward for entering a hazard")
     step: float = Field(0.0, description="reward for any other transition")
+    cliff: float = Field(-100.0, description="reward for entering a cliff (which sends the agent to the start)")
 
 
 class GridMazeParams(Params):
     layout: list[str] = Field(description="rows of cell symbols separated by spaces: A start, G goal, "
-                              "H hazard, # wall, . open")
+                              "H hazard, C cliff (back to the start), # wall, . open")
     rewards: MazeRewards = Field(default_factory=MazeRewards)
     limit: int | None = Field(None, ge=1, description="transitions per trial before a timeout")
     count_moves: bool = Field(False, description="publish move_variance (costs a little per tick)")
@@ -118,7 +121,9 @@ class GridMaze(World):
                     self.next[i, a] = rr * self.cols + cc
         self.kinds = kinds
         self.start = int(np.flatnonzero(kinds == "A")[0])
-        self.is_goal, self.is_hazard = kinds == "G", kinds == "H"
+        self.is_goal, self.is_cliff = kinds == "G", kinds == "C"
+        self.is_hazard = (kinds == "H") | self.is_cliff  # a fall from the cliff counts as a hazard event
+        self._landing = np.where(self.is_cliff, self.start, np.arange(n))  # where entering a cell leaves the agent
         self.paths = self.next >= 0
         self._eye = np.eye(n)
         B = ctx.batch
@@ -129,7 +134,8 @@ class GridMaze(World):
 
     def derive(self) -> None:
         r = self.params.rewards
-        self._enter = np.where(self.is_goal, r.goal, np.where(self.is_hazard, r.hazard, r.step))
+        self._enter = np.where(self.is_goal, r.goal, np.where(self.is_cliff, r.cliff,
+                                                              np.where(self.is_hazard, r.hazard, r.step)))
 
     def reset(self, mask: np.ndarray) -> None:
         self.pos[mask] = self.start
@@ -149,7 +155,7 @@ class GridMaze(World):
         if self.params.count_moves:
             self.counts[self._rows[moved], self.pos[moved], a[moved]] += 1.0
         new = np.where(moved, target, self.pos)
-        self.pos[mask] = new[mask]
+        self.pos[mask] = self._landing[new][mask]
         self.t[mask] += 1
         out = self.out
         out["reward"][mask] = np.where(moved, self._enter[new], self.params.rewards.step)[mask]
