@@ -30,7 +30,10 @@ entry point that cannot be loaded is skipped with a warning when every type is l
 from __future__ import annotations
 
 import importlib
+import importlib.machinery
+import importlib.util
 import re
+import sys
 import warnings
 from collections.abc import Iterator, Mapping
 from importlib import metadata
@@ -150,10 +153,75 @@ FIGURES = Registry("figure")  # figure kinds (animat/figure.py), by the name a f
 TABLES = {"module": MODULES, "world": WORLDS, "figure": FIGURES}
 
 
-def resolve(kind: str, name: str, plugins: list[str]) -> type:
+def find_plugin(package: str, base: str | Path | None = None) -> importlib.machinery.ModuleSpec | None:
+    """Where the listed plug-in ``package`` would be imported from: the Python path, else the folder
+    ``base`` (the scenario's); None when it is in neither. Nothing is imported."""
+    if package in sys.modules:
+        return getattr(sys.modules[package], "__spec__", None) or importlib.machinery.ModuleSpec(package, None)
+    try:
+        spec = importlib.util.find_spec(package)
+    except (ImportError, ValueError):
+        spec = None
+    if spec is None and base is not None:
+        spec = importlib.machinery.PathFinder.find_spec(package, [str(base)])
+    return spec
+
+
+def _import_plugin(package: str, base: str | Path | None) -> None:
+    """Import the listed plug-in ``package`` from the Python path or, failing that, from ``base``: only
+    that package is made importable (the folder is not put on ``sys.path``)."""
+    if package in sys.modules or base is None:
+        return
+    try:
+        if importlib.util.find_spec(package) is not None:
+            return
+    except (ImportError, ValueError):
+        return
+    spec = importlib.machinery.PathFinder.find_spec(package, [str(base)])
+    if spec is None or spec.loader is None:
+        return
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[package] = mod
+    try:
+        spec.loader.exec_module(mod)
+    except BaseException:
+        del sys.modules[package]
+        raise
+
+
+def _plugin_import_error(name: str, module: str, cls: str, exc: BaseException) -> str:
+    """What went wrong importing ``module:cls``, naming the file and the nearest names where it can."""
+    from .errors import suggest
+
+    if isinstance(exc, ModuleNotFoundError) and exc.name and module.startswith(exc.name) and "." in exc.name:
+        parent_name, _, missing = exc.name.rpartition(".")
+        parent = sys.modules.get(parent_name)
+        folder = list(getattr(parent, "__path__", []) or [])
+        near = [p.stem for f in folder for p in Path(f).glob("*.py") if p.stem != "__init__"]
+        near += [p.name for f in folder for p in Path(f).iterdir() if (p / "__init__.py").is_file()]
+        where = f" ({folder[0]})" if folder else ""
+        hint = suggest(missing, near)
+        return f"cannot import '{name}': package '{parent_name}'{where} has no module '{missing}'{hint}"
+    if isinstance(exc, _NoClass):
+        mod = sys.modules.get(module)
+        file = getattr(mod, "__file__", None) or module
+        classes = sorted(k for k, v in vars(mod).items() if isinstance(v, type) and not k.startswith("_")) \
+            if mod is not None else []
+        hint = suggest(cls, classes)
+        listing = f" (classes there: {', '.join(classes)})" if classes and not hint else ""
+        return f"cannot import '{name}': {file} defines no '{cls}'{hint}{listing}"
+    return f"cannot import '{name}': {type(exc).__name__}: {exc}"
+
+
+class _NoClass(Exception):
+    """The plug-in's module imported but has no attribute of the class's name."""
+
+
+def resolve(kind: str, name: str, plugins: list[str], base: str | Path | None = None) -> type:
     """The module or world class named ``name`` in a scenario: a registered type name, or
-    ``package.module:Class`` where ``package`` is listed under ``plugins:``.
-    Raises :class:`RegistryError` (a ``KeyError``) with a readable message."""
+    ``package.module:Class`` where ``package`` is listed under ``plugins:`` (imported from the
+    Python path, or else from ``base``, the scenario's folder). Raises :class:`RegistryError` (a
+    ``KeyError``) with a readable message."""
     from .errors import suggest
 
     table = TABLES[kind]
@@ -164,14 +232,20 @@ def resolve(kind: str, name: str, plugins: list[str]) -> type:
                                 "(dotted identifiers, then one class name)")
         package = m["module"].split(".")[0]
         if package not in plugins:
-            raise RegistryError(f"'{name}' is from package '{package}', which is not listed under plugins:")
+            listed = next((p for p in plugins if suggest(package, [p])), None)
+            typo = f" (plugins: lists '{listed}': a typo?)" if listed else ""
+            raise RegistryError(f"'{name}' is from package '{package}', which is not listed under plugins:{typo}")
         try:
-            obj = getattr(importlib.import_module(m["module"]), m["cls"])
-        except Exception as exc:  # ImportError, AttributeError, or whatever the plug-in raises on import
-            raise RegistryError(f"cannot import '{name}': {type(exc).__name__}: {exc}") from None
-        base = BASES[kind]
-        if not (isinstance(obj, type) and issubclass(obj, base)):
-            raise RegistryError(f"'{name}' is not a {base.__name__} subclass")
+            _import_plugin(package, base)
+            mod = importlib.import_module(m["module"])
+            if not hasattr(mod, m["cls"]):
+                raise _NoClass(m["cls"])
+            obj = getattr(mod, m["cls"])
+        except Exception as exc:  # ImportError, a missing class, or whatever the plug-in raises on import
+            raise RegistryError(_plugin_import_error(name, m["module"], m["cls"], exc)) from None
+        base_cls = BASES[kind]
+        if not (isinstance(obj, type) and issubclass(obj, base_cls)):
+            raise RegistryError(f"'{name}' is not a {base_cls.__name__} subclass")
         return obj
     if name not in table:
         names = table.names()
@@ -208,5 +282,5 @@ def templates() -> dict[str, list[Path]]:
     return out
 
 
-__all__ = ["FIGURES", "MODULES", "WORLDS", "Registry", "RegistryError", "resolve", "template_folders",
+__all__ = ["FIGURES", "MODULES", "WORLDS", "Registry", "RegistryError", "find_plugin", "resolve", "template_folders",
            "templates"]

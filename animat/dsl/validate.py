@@ -164,9 +164,11 @@ def _validate(doc: Document, axes: list[str] | None) -> Scenario:
         problems.append(too_many)
 
     plugins = spec.plugins
+    base = _scenario_folder(doc)
+    problems += _plugin_problems(spec, doc, base)
     world_cls = world_params = None
     try:
-        world_cls = resolve("world", spec.world.type, plugins)
+        world_cls = resolve("world", spec.world.type, plugins, base)
     except KeyError as exc:
         problems.append(doc.problem(("world", "type"), exc.args[0]))
     if world_cls is not None:
@@ -191,7 +193,7 @@ def _validate(doc: Document, axes: list[str] | None) -> Scenario:
                                         key=True))
             continue
         try:
-            cls = resolve("module", mspec.type, plugins)
+            cls = resolve("module", mspec.type, plugins, base)
         except KeyError as exc:
             problems.append(doc.problem(path + ("type",), exc.args[0]))
             continue
@@ -225,6 +227,25 @@ def _validate(doc: Document, axes: list[str] | None) -> Scenario:
     if spec.sweep:
         scenario.cells = _cells(scenario, doc)
     return scenario
+
+
+def _scenario_folder(doc: Document) -> Path | None:
+    """The folder of the scenario file, where listed plug-ins not on the Python path are looked for."""
+    path = Path(doc.file)
+    return path.resolve().parent if path.is_file() else None
+
+
+def _plugin_problems(spec: ScenarioSpec, doc: Document, base: Path | None) -> list[Problem]:
+    """Each ``plugins:`` entry names a package found on the Python path or next to the scenario;
+    one that is not is reported with the nearest package a type of the file names."""
+    from ..registry import PLUGIN_TYPE, find_plugin
+
+    types = [spec.world.type, *(m.type for m in spec.agent.modules.values())]
+    named = sorted({m["module"].split(".")[0] for t in types if (m := PLUGIN_TYPE.match(t))})
+    where = f" or in the scenario's folder ({base})" if base is not None else ""
+    return [doc.problem(("plugins", i), f"no package '{p}' on the Python path{where}"
+                        f"{suggest(p, [n for n in named if n not in spec.plugins])}")
+            for i, p in enumerate(spec.plugins) if find_plugin(p, base) is None]
 
 
 def _frozen_problems(spec: ScenarioSpec, doc: Document) -> list[Problem]:
@@ -323,7 +344,7 @@ def _component_problems(doc: Document) -> list[Problem]:
         if not isinstance(raw.get("type"), str):
             continue
         try:
-            cls = resolve(kind, raw["type"], plugins)
+            cls = resolve(kind, raw["type"], plugins, _scenario_folder(doc))
         except KeyError as exc:
             problems.append(doc.problem(path + ("type",), exc.args[0]))
             continue
