@@ -16,7 +16,8 @@ docs/literature.md ch. 6 [ours]).
 - ``bumper``: the collision of the last transition, where on the body it was.
 - ``compass``: the heading, with noise.
 - ``odometry``: a pose estimate integrated from the robot's own motion, with
-  noise per metre and per radian and a systematic turn drift.
+  noise per metre and per radian and a systematic turn drift; with a
+  ``heading`` input (a ``compass``) the estimate's heading is the compass's.
 - ``goal_sensor``: bearing and distance of a goal region's centre.
 
 Rows outside ``ctx.active`` keep their readings; noise is drawn only for
@@ -31,7 +32,7 @@ from typing import ClassVar
 import numpy as np
 from pydantic import Field, model_validator
 
-from animat.module import BuildContext, Module, Out, Params, StepContext, module
+from animat.module import BuildContext, In, Module, Out, Params, StepContext, module
 
 ARENA = {"type": "arena", "size": [4.0, 3.0],
          "obstacles": [{"shape": "circle", "at": [3.0, 1.5], "radius": 0.3}],
@@ -207,20 +208,37 @@ class OdometryParams(Params):
     drift: float = Field(0.0, description="systematic heading drift per metre travelled (rad/m)")
     origin: str = Field("start", pattern="^(start|zero)$",
                         description="start: the estimate starts at the true start pose; zero: at (0, 0, 0)")
+    carried: bool = Field(False, description="passive transport: at a trial's start the estimate is kept as the "
+                          "last trial left it (the robot was carried to its new start and felt nothing)")
 
 
 @module("odometry")
 class Odometry(Module):
     """Dead reckoning with drift: each tick the robot's true motion (forward distance ds along its old
     heading, turn dθ) is measured as ds·(1 + n_d·ε₁) and dθ·(1 + n_t·ε₂) + drift·|ds|, ε ~ N(0, 1),
-    and integrated into the estimate (x̂, ŷ, θ̂). ``error`` is the distance from the true position."""
+    and integrated into the estimate (x̂, ŷ, θ̂). ``error`` is the distance from the true position.
+
+    Path integration with a compass sense (thesis ch. 1; the desert ant's celestial compass, Wehner &
+    Srinivasan 1981): with the ``heading`` input connected (``compass.heading``) the estimate's heading is
+    the compass reading, not the integrated turns, so the turn noise and the drift no longer accumulate:
+    the position integrates the tick's motion along the compass heading read at its start,
+    x̂ += ds·cos θ_c − side·sin θ_c, ŷ += ds·sin θ_c + side·cos θ_c. The frame is then world-aligned
+    (``origin: zero`` starts it at (0, 0), ``start`` at the true start).
+
+    ``carried: true`` models passive transport (a displacement test): a trial's start does not reset the
+    estimate, and the motion from where the last trial ended to the new start is not measured."""
 
     Params = OdometryParams
+    inputs: ClassVar = {
+        "heading": In((), optional=True, doc="a compass heading (rad; compass.heading): the estimate's heading"),
+    }
     outputs: ClassVar = {
         "pose": Out((3,), doc="estimated [x, y, heading] (m, m, rad)"),
         "error": Out((), doc="distance between the estimated and the true position (m)"),
+        "travelled": Out((), doc="metres measured since the estimate was last set (a trial's start unless "
+                         "carried)"),
     }
-    state: ClassVar = ("est", "last")
+    state: ClassVar = ("est", "last", "odo", "compass", "started")
     example: ClassVar = {"params": {"noise_distance": 0.05, "noise_turn": 0.02, "drift": 0.01},
                          "inputs": {}, "world": ARENA}
 
@@ -229,11 +247,19 @@ class Odometry(Module):
         B = ctx.batch
         self.est = np.zeros((B, 3))
         self.last = np.zeros((B, 3))
+        self.odo = np.zeros(B)
+        self.compass = np.full(B, np.nan)  # the last compass reading (NaN: none since the estimate was set)
+        self.started = np.zeros(B, bool)
 
     def reset(self, mask: np.ndarray) -> None:
         true = self.view.pose
         self.last[mask] = true[mask]
-        self.est[mask] = true[mask] if self.params.origin == "start" else 0.0
+        keep = mask & self.started if self.params.carried else np.zeros_like(mask)
+        fresh = mask & ~keep
+        self.est[fresh] = true[fresh] if self.params.origin == "start" else 0.0
+        self.odo[fresh] = 0.0
+        self.compass[fresh] = np.nan
+        self.started |= mask
 
     def step(self, x, ctx):
         p, out, active = self.params, self.out, ctx.active
@@ -245,14 +271,24 @@ class Odometry(Module):
         e = self.rng.normal(2, mask=active) if (p.noise_distance or p.noise_turn) else np.zeros((len(ds), 2))
         ds_m = ds * (1.0 + p.noise_distance * e[:, 0])
         side_m = side * (1.0 + p.noise_distance * e[:, 0])
-        dth_m = dth * (1.0 + p.noise_turn * e[:, 1]) + p.drift * np.abs(ds)
-        c, s = np.cos(est[:, 2]), np.sin(est[:, 2])
-        new = np.stack([est[:, 0] + c * ds_m - s * side_m, est[:, 1] + s * ds_m + c * side_m,
-                        _wrap(est[:, 2] + dth_m)], axis=1)
+        if "heading" in x:
+            now = x["heading"]
+            before = np.where(np.isnan(self.compass), now, self.compass)  # the first reading: no turn yet
+            c, s = np.cos(before), np.sin(before)  # ds and side are along the heading the tick started with
+            new = np.stack([est[:, 0] + c * ds_m - s * side_m, est[:, 1] + s * ds_m + c * side_m,
+                            _wrap(now)], axis=1)
+            np.copyto(self.compass, now, where=active)
+        else:
+            dth_m = dth * (1.0 + p.noise_turn * e[:, 1]) + p.drift * np.abs(ds)
+            c, s = np.cos(est[:, 2]), np.sin(est[:, 2])
+            new = np.stack([est[:, 0] + c * ds_m - s * side_m, est[:, 1] + s * ds_m + c * side_m,
+                            _wrap(est[:, 2] + dth_m)], axis=1)
         m = active[:, None]
         np.copyto(est, new, where=m)
         np.copyto(last, true, where=m)
+        np.add(self.odo, np.abs(ds_m), out=self.odo, where=active)
         np.copyto(out["pose"], est, where=m)
+        np.copyto(out["travelled"], self.odo, where=active)
         if p.origin == "start":
             err = np.hypot(est[:, 0] - true[:, 0], est[:, 1] - true[:, 1])
             np.copyto(out["error"], err, where=active)
