@@ -216,6 +216,9 @@ def _inputs_schema(cls: type) -> dict[str, Any]:
     out: dict[str, Any] = {"type": "object",
                            "description": "port -> module.port | world.output | prev(module.port)",
                            "properties": ports, "additionalProperties": False}
+    numbered = getattr(cls.inputs, "pattern", None)  # slots of any count (behaviours/wiring.py NumberedPorts)
+    if numbered:
+        out["patternProperties"] = {numbered: {"type": "string", "pattern": pattern}}
     required = [p for p, spec in cls.inputs.items() if not spec.optional]
     if required:
         out["required"] = required

@@ -10,6 +10,10 @@ navigation sits under way-finding, and a learner sits on a reflex.
   always active (a default at the bottom).
 - ``blend``: the commands weighted by each behaviour's confidence c_i ≥ 0,
   Σ c_i cmd_i / Σ c_i (zeros when every confidence is 0).
+
+Both take any number of behaviours: ``cmd_1``, ``cmd_2``, … with their ``active_i`` or
+``confidence_i`` (:class:`~animat.behaviours.wiring.NumberedPorts`; ``animat describe`` lists the
+first four). The slots connected are taken in the order of their numbers; gaps are allowed.
 - ``escape``: the built-in reflex: on a bump, back off at ``reverse`` speed while
   turning away from the side of the contact for ``duration`` ticks; otherwise
   inactive, commanding straight ahead at ``cruise`` speed.
@@ -25,9 +29,14 @@ from typing import ClassVar
 import numpy as np
 from pydantic import Field
 
+from animat.behaviours.wiring import NumberedPorts, slots
 from animat.module import In, Module, Out, Params, module
 
-SLOTS = 4  # behaviours an arbiter takes
+LISTED = 4  # behaviour slots that `animat describe` and the editor schema list; any number may be connected
+
+
+def _command(k: int) -> In:
+    return In(("d",), optional=k > 1, doc=f"command of behaviour {k}")
 
 
 class NoArbiterParams(Params):
@@ -39,11 +48,9 @@ class Priority(Module):
     """Subsumption: the command of the highest-priority active behaviour (1 is highest)."""
 
     Params = NoArbiterParams
-    inputs: ClassVar = {
-        **{f"cmd_{i}": In(("d",), optional=i > 1, doc=f"command of behaviour {i}") for i in range(1, SLOTS + 1)},
-        **{f"active_{i}": In((), np.bool_, optional=True, doc=f"behaviour {i} wants control (default: always)")
-           for i in range(1, SLOTS + 1)},
-    }
+    inputs: ClassVar = NumberedPorts(
+        LISTED, cmd=_command,
+        active=lambda k: In((), np.bool_, optional=True, doc=f"behaviour {k} wants control (default: always)"))
     outputs: ClassVar = {
         "command": Out(("d",), doc="the winning command (zeros when none is active)"),
         "winner": Out((), np.int64, doc="the behaviour in control (1-based; 0 for none)"),
@@ -52,12 +59,12 @@ class Priority(Module):
     example: ClassVar = {"params": {}, "inputs": {"cmd_1": (2,), "active_1": (), "cmd_2": (2,)}}
 
     def check_inputs(self, connected):
-        return [f"active_{i}: connected without cmd_{i}" for i in range(1, SLOTS + 1)
-                if f"active_{i}" in connected and f"cmd_{i}" not in connected]
+        return [f"active_{i}: connected without cmd_{i}" for i in slots("active", connected)
+                if f"cmd_{i}" not in connected]
 
     def build(self, ctx) -> None:
         B = ctx.batch
-        self._slots = [i for i in range(1, SLOTS + 1) if f"cmd_{i}" in ctx.in_shapes]
+        self._slots = slots("cmd", ctx.in_shapes)
         self._win = np.zeros(B, np.int64)
         self._taken = np.zeros(B, bool)
         self._cmd = np.zeros((B, ctx.dims["d"]))
@@ -85,11 +92,9 @@ class Blend(Module):
     """Confidence-weighted mean of the commands: Σ c_i cmd_i / Σ c_i."""
 
     Params = NoArbiterParams
-    inputs: ClassVar = {
-        **{f"cmd_{i}": In(("d",), optional=i > 1, doc=f"command of behaviour {i}") for i in range(1, SLOTS + 1)},
-        **{f"confidence_{i}": In((), optional=True, doc=f"confidence of behaviour {i} (≥ 0; default 1)")
-           for i in range(1, SLOTS + 1)},
-    }
+    inputs: ClassVar = NumberedPorts(
+        LISTED, cmd=_command,
+        confidence=lambda k: In((), optional=True, doc=f"confidence of behaviour {k} (≥ 0; default 1)"))
     outputs: ClassVar = {
         "command": Out(("d",), doc="the blended command"),
         "confidence": Out((), doc="the largest confidence"),
@@ -97,12 +102,12 @@ class Blend(Module):
     example: ClassVar = {"params": {}, "inputs": {"cmd_1": (2,), "confidence_1": (), "cmd_2": (2,)}}
 
     def check_inputs(self, connected):
-        return [f"confidence_{i}: connected without cmd_{i}" for i in range(1, SLOTS + 1)
-                if f"confidence_{i}" in connected and f"cmd_{i}" not in connected]
+        return [f"confidence_{i}: connected without cmd_{i}" for i in slots("confidence", connected)
+                if f"cmd_{i}" not in connected]
 
     def build(self, ctx) -> None:
         B = ctx.batch
-        self._slots = [i for i in range(1, SLOTS + 1) if f"cmd_{i}" in ctx.in_shapes]
+        self._slots = slots("cmd", ctx.in_shapes)
         self._num, self._term = np.zeros((B, ctx.dims["d"])), np.zeros((B, ctx.dims["d"]))
         self._den, self._best, self._c = np.zeros(B), np.zeros(B), np.zeros(B)
 
