@@ -19,6 +19,8 @@ from ..registry import resolve
 from .errors import Problem, ScenarioError, dotted, suggest
 from .limits import cells_problem, nonfinite_params, nonfinite_values, size_problems
 from .loader import Document, apply_overrides, load_file, load_text
+from .phase_modules import phase_module_params
+from .phase_modules import shape_problems as phase_shape_problems
 from .schema import ScenarioSpec
 from .templates import expand_uses
 
@@ -41,6 +43,7 @@ class Scenario:
     cells: list[dict[str, Any]] = field(default_factory=list)  # sweep grid: path -> value
     figures: list = field(default_factory=list)  # validated figures (animat.figure.Figure), one per entry
     preload: dict[str, dict] | None = None  # module -> loaded state, filled by animat/preload.py
+    phase_module_params: list[dict[str, BaseModel]] = field(default_factory=list)  # per phase: its overrides
 
     @property
     def name(self) -> str:
@@ -175,6 +178,8 @@ def _validate(doc: Document, axes: list[str] | None) -> Scenario:
         problems += [doc.problem(("world", "type"), f"world '{spec.world.type}' breaks the world contract: {msg}")
                      for msg in world_cls.contract_problems()]
         world_params = _params(world_cls, spec.world.params(), doc, ("world",), problems)
+        if world_params is not None:
+            problems += [doc.problem(("world", *at), msg) for at, msg in world_cls.params_problems(world_params)]
     phase_world_params = []
     for i, phase in enumerate(spec.schedule.phases):
         if world_cls is not None and world_params is not None:
@@ -182,6 +187,10 @@ def _validate(doc: Document, axes: list[str] | None) -> Scenario:
             ppath = ("schedule", "phases", i, "world")
             pp = _params(world_cls, merged, doc, ppath, problems, only=set(phase.world))
             phase_world_params.append(pp)
+            if pp is not None and phase.world:  # what the phase's own keys break (the scenario's: said above)
+                said = {msg for _, msg in world_cls.params_problems(world_params)}
+                problems += [doc.problem(ppath + at, msg) for at, msg in world_cls.params_problems(pp)
+                             if msg not in said]
             if pp is not None and world_cls("world", pp).dims({}) != world_cls("world", world_params).dims({}):
                 problems.append(doc.problem(ppath, "a phase may not change the world's port shapes "
                                             f"({world_cls('world', world_params).dims({})} here)"))
@@ -200,6 +209,7 @@ def _validate(doc: Document, axes: list[str] | None) -> Scenario:
         params = _params(cls, mspec.params(), doc, path, problems)
         if params is not None:
             module_classes[name], module_params[name] = cls, params
+    phase_modules = phase_module_params(spec, module_classes, module_params, doc, _params, problems)
     if problems:
         raise ScenarioError(_said_once(problems))
 
@@ -220,10 +230,11 @@ def _validate(doc: Document, axes: list[str] | None) -> Scenario:
         problems += _phase_command_problems(spec, graph, world, doc)
         problems += _skip_problems(spec, graph, doc)
         problems += _world_fit_problems(modules, [world_params, *phase_world_params], doc)
+        problems += phase_shape_problems(phase_modules, module_classes, module_params, graph.in_shapes, doc)
     if problems:
         raise ScenarioError(_said_once(problems))
     scenario = Scenario(doc, spec, world_cls, world_params, phase_world_params, module_classes,
-                        module_params, graph, figures=figures)
+                        module_params, graph, figures=figures, phase_module_params=phase_modules)
     if spec.sweep:
         scenario.cells = _cells(scenario, doc)
     return scenario

@@ -65,6 +65,12 @@ class World(Component, ABC):
             problems.append("declares the capability 'view' without a view() method, or the other way round")
         return problems
 
+    @classmethod
+    def params_problems(cls, params) -> list[tuple[tuple, str]]:
+        """What valid params get wrong taken together (the arena: a goal outside it, an obstacle on the
+        start), as pairs of a path under ``world`` and a message; validation locates them. None here."""
+        return []
+
     def setup(self, ctx: BuildContext) -> None:
         self.cmd: dict[str, np.ndarray] = {}
         super().setup(ctx)
