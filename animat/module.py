@@ -149,6 +149,7 @@ class Module(Component):
     """Base class of every agent module; see the module docstring for the contract."""
 
     example: ClassVar[dict] = {}  # {"params": {...}, "inputs": {port: shape}} for check_module
+    build_params: ClassVar[tuple[str, ...]] = ()  # params read only when built: a phase may not override them
 
     def check_against_world(self, world_params: Any) -> list[tuple[str, str]]:
         """Problems of params against the world's params (the scenario's, and each phase's), as (param key,

@@ -64,6 +64,7 @@ class Phase:
     commands: dict = field(default_factory=dict)  # world command -> Ref, this phase's own
     skip: frozenset = frozenset()  # modules that do not step in this phase
     streams: str = "run"  # "trial": every random stream restarts at each trial of the phase
+    module_params: dict = field(default_factory=dict)  # module -> its params in this phase (the others: its own)
 
 
 class Simulation:
@@ -85,6 +86,7 @@ class Simulation:
         self.labels = self.runs if rows is None else np.arange(B, dtype=np.int64)
         per_module = module_rows(rows) if rows else {}
         seed = spec.seed
+        self._base_params: dict = {}  # the params each module has outside the phases that override them
         self.world = scenario.world_cls("world", scenario.world_params)
         self.world.setup(BuildContext(B, seed, self.runs, {}, self.world.dims({}),
                                       RunStreams(seed, self.runs, "world")))
@@ -97,6 +99,7 @@ class Simulation:
             if name in per_module:
                 params = with_rows(params, per_module[name])
             mod = scenario.module_classes[name](name, params)
+            self._base_params[name] = params
             mod.setup(BuildContext(B, seed, self.runs, graph.in_shapes[name], graph.dims[name],
                                    RunStreams(seed, self.runs, f"module:{name}"), view))
             if name in preload:  # load: another run's learned state (animat/preload.py)
@@ -137,9 +140,11 @@ class Simulation:
             Phase(p.name, p.trials, p.max_steps or spec.schedule.max_steps, p.learn, p.deterministic,
                   (scenario.phase_world_params[i] if spec.schedule.phases else scenario.world_params),
                   list(spec.schedule.stop) + list(p.stop), frozenset(p.frozen),
-                  {c: parse_ref(t) for c, t in p.commands.items()}, frozenset(p.skip) | self.pruned, p.streams)
+                  {c: parse_ref(t) for c, t in p.commands.items()}, frozenset(p.skip) | self.pruned, p.streams,
+                  self._phase_params(scenario, i, per_module) if spec.schedule.phases else {})
             for i, p in enumerate(phases)
         ]
+        self._overridden = sorted({n for ph in self.phases for n in ph.module_params})
         for ph in self.phases:  # a phase's prev() command gets its buffer now: the checkpoint layout is fixed
             for ref in ph.commands.values():
                 self.port_array(ref)
@@ -165,6 +170,12 @@ class Simulation:
         self._guarded = [(cname, port, arr) for cname, comp in {"world": self.world, **self.modules}.items()
                          for port, arr in comp.out.items()
                          if arr.dtype.kind in "fc" and getattr(getattr(comp, "outputs", {}).get(port), "finite", True)]
+
+    @staticmethod
+    def _phase_params(scenario, i: int, per_module: dict) -> dict:
+        """Phase ``i``'s module param overrides, with this batch's per-row values where a module has them."""
+        own = scenario.phase_module_params[i] if scenario.phase_module_params else {}
+        return {n: with_rows(pp, per_module[n]) if n in per_module else pp for n, pp in own.items()}
 
     def port_array(self, ref: Ref) -> np.ndarray:
         src = self.world.out[ref.port] if ref.module == "world" else self.modules[ref.module].out[ref.port]
@@ -193,7 +204,7 @@ class Simulation:
 
     def _start_phase(self) -> None:
         ph = self.phases[self.phase]
-        self.world.configure(ph.world_params)
+        self._configure(ph)
         self._sync_contexts(ph)
         everyone = np.ones(self.B, bool)
         self.ctx.active[:] = True
@@ -202,6 +213,12 @@ class Simulation:
             s[:] = 0
         self._reset_rows(everyone)
         self.in_phase = True
+
+    def _configure(self, ph: Phase) -> None:
+        """The phase's world params, and its module params (modules read their params at every step)."""
+        self.world.configure(ph.world_params)
+        for name in self._overridden:
+            self.modules[name].params = ph.module_params.get(name, self._base_params[name])
 
     def _bind_commands(self, own: dict) -> None:
         """The world reads each command from agent.commands' port, or from the phase's own."""
@@ -398,7 +415,7 @@ class Simulation:
         phase, in_phase, _ = (int(v) for v in ck.item("sched", "counters"))
         if in_phase:  # the phase's world params first, so that loaded state is not reset by them
             ph = self.phases[phase]
-            self.world.configure(ph.world_params)
+            self._configure(ph)
             self._sync_contexts(ph)
         self.load_components(ck)
         for cname in ("world", *self.modules):

@@ -85,6 +85,8 @@ class PhaseSpec(Strict):
     skip: list[str] = Field(default_factory=list, description="modules that do not step in this phase (nothing "
                             "that steps may read them; their outputs keep their last values)")
     world: dict[str, Any] = Field(default_factory=dict, description="world param overrides")
+    modules: dict[str, Any] = Field(default_factory=dict, description="module param overrides for this phase: "
+                                    "{module: {param: value}} (animat/dsl/phase_modules.py)")
     streams: Literal["run", "trial"] = Field("run", description="run: each component's random stream runs on "
                                              "through the phase; trial: it restarts at every trial from (run, "
                                              "phase, trial), so trials are alike whatever came before")
@@ -258,7 +260,5 @@ class ScenarioSpec(Strict):
     quick: dict[str, Any] = Field(default_factory=dict, description="overrides for --quick runs")
     tune: TuneSpec | None = Field(None, description="animat tune: a search space, objective and budget "
                                   "(docs/tuning.md); animat run ignores it")
-    warnings: Literal["show", "ignore"] = Field("show", description="ignore: print none of this scenario's "
-                                                "warnings (what is legal but probably a mistake)")
     warnings: Literal["show", "ignore"] = Field("show", description="ignore: print none of this scenario's "
                                                 "warnings (what is legal but probably a mistake)")

@@ -45,7 +45,7 @@ def trial_obstacles(scenario, run: int, phase: int, trial: int) -> tuple[object,
 
 def trial_landmarks(scenario, run: int, phase: int, trial: int) -> np.ndarray:
     """(N, 2) positions of every landmark (fixed, then random) of ``trial`` of run ``run``, as the world
-    placed them."""
+    placed them (its phase's landmark_changes applied; a removed one is NaN)."""
     from ..module import BuildContext
     from ..seeds import RunStreams
     from ..worlds.arena import Arena
@@ -54,11 +54,7 @@ def trial_landmarks(scenario, run: int, phase: int, trial: int) -> np.ndarray:
     w = Arena("world", params)
     runs = np.array([run])
     w.setup(BuildContext(1, scenario.spec.seed, runs, {}, w.dims({}), RunStreams(scenario.spec.seed, runs, "world")))
-    fixed = np.array([m.at for m in params.landmarks], dtype=np.float64).reshape(-1, 2)
-    if params.layout is None or params.layout.landmarks is None:
-        return fixed
-    xy, _ = w.landmarks_of(0, trial)
-    return np.concatenate([fixed, np.asarray(xy, dtype=np.float64).reshape(-1, 2)])
+    return w.placed_landmarks(0, trial)
 
 
 PALETTE = ("0.6", "tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink", "tab:olive")

@@ -98,6 +98,7 @@ class TopologicalMap(Module):
         "places": Out((), doc="places stored"),
         "edges": Out((), doc="edges stored"),
     }
+    build_params: ClassVar = ("places", "edges", "steer")
     state: ClassVar = ("sig", "e_from", "e_to", "e_disp", "e_n", "goal_node", "last", "entry", "snap", "snap_n",
                        "view", "view_n")
     example: ClassVar = {"params": {"signature": 2, "places": 40, "edges": 200},

@@ -57,6 +57,41 @@ class Landmark(_Strict):
                              "landmark_sensor with report: kind (default: its id, so none look alike)")
 
 
+def _ranges(ids: list[int]) -> str:
+    """'0–15' or '0, 2, 5' (ids sorted)."""
+    if ids and ids == list(range(ids[0], ids[-1] + 1)) and len(ids) > 2:
+        return f"{ids[0]}–{ids[-1]}"
+    return ", ".join(map(str, ids)) or "none"
+
+
+class LandmarkChange(_Strict):
+    """One change to the landmarks of every layout from the phase that sets it on (a condition of a test):
+    the landmarks named by ``ids``, or ``random`` of them drawn from the change's own stream, are moved by
+    ``move`` metres in a random direction, removed, or exchange places (``swap``: each stands where the
+    next one stood, so a sensor sees their identities swapped). Applied in order, after the layout's
+    landmarks are placed (``animat/worlds/arena/landmark_changes.py``)."""
+
+    ids: list[int] | None = Field(None, min_length=1, description="the landmarks changed, by id")
+    random: int | None = Field(None, ge=1, description="or this many landmarks, drawn at random per run and layout")
+    near: Vec2 | None = Field(None, description="with random: the landmarks nearest this point (a cluster) "
+                              "instead of drawn ones")
+    move: float | None = Field(None, gt=0.0, description="move each this far (m) in a direction drawn uniformly "
+                               "(redrawn while it would leave the arena)")
+    remove: bool = Field(False, description="remove them (no sensor sees them)")
+    swap: bool = Field(False, description="exchange their places: each stands where the next one stood")
+
+    @model_validator(mode="after")
+    def _one(self) -> LandmarkChange:
+        if (self.ids is None) == (self.random is None):
+            raise ValueError("give exactly one of ids (which landmarks) and random (how many, drawn)")
+        if self.near is not None and self.random is None:
+            raise ValueError("near: picks the random landmarks nearest a point: give random (how many) with it")
+        what = [k for k, on in (("move", self.move is not None), ("remove", self.remove), ("swap", self.swap)) if on]
+        if len(what) != 1:
+            raise ValueError(f"give exactly one of move, remove and swap (got {what or 'none'})")
+        return self
+
+
 class Goal(_Strict):
     at: Vec2 = Field(description="centre (m)")
     radius: float = Field(0.5, gt=0.0, description="radius of the region (m)")
@@ -144,6 +179,8 @@ class ArenaParams(Params):
     layout: Layout | None = Field(None, description="random obstacles added to the fixed ones")
     landmarks: list[Landmark] = Field(default_factory=list, description="named points with an identity")
     goals: list[Goal] = Field(default_factory=list, description="goal regions")
+    landmark_changes: list[LandmarkChange] = Field(default_factory=list, description="landmarks moved, removed or "
+                                                   "swapped (set in a phase: the conditions of a test)")
     robot: Robot = Field(default_factory=Robot, description="the robot's body: circle or polygon, radius, mass")
     start: Start = Field(default_factory=Start, description="a fixed start pose, or a region to draw one in")
     drive: Drive = Field(default_factory=Drive, description="unicycle or differential, with its limits")
@@ -166,5 +203,18 @@ class ArenaParams(Params):
         ids = [m.id for m in self.landmarks]
         if len(set(ids)) != len(ids):
             raise ValueError(f"landmarks: ids must be distinct (got {ids})")
+        n_random = self.layout.landmarks.count if self.layout is not None and self.layout.landmarks is not None else 0
+        first = max(ids) + 1 if ids else 0
+        every = set(ids) | set(range(first, first + n_random))
+        for k, change in enumerate(self.landmark_changes):
+            unknown = sorted(set(change.ids or ()) - every)
+            if unknown:
+                raise ValueError(f"landmark_changes[{k}]: no landmark has id {unknown[0]} (the ids are "
+                                 f"{_ranges(sorted(every))})")
+            if change.random is not None and change.random > len(every):
+                raise ValueError(f"landmark_changes[{k}]: random {change.random} is more than the {len(every)} "
+                                 "landmarks")
+            if change.swap and len(change.ids or range(change.random)) < 2:
+                raise ValueError(f"landmark_changes[{k}]: swap needs at least two landmarks")
         return self
 

@@ -12,6 +12,7 @@ import pymunk
 from ...module import In, Out, world
 from ...seeds import generator
 from ..base import World
+from .landmark_changes import apply_changes
 from .layouts import _start_region, obstacle_shapes, random_landmarks, random_layout
 from .params import ArenaParams
 from .physics import OBSTACLE, ROBOT, ROBOT_FILTER, _on_contact, _Row
@@ -103,6 +104,7 @@ class Arena(World):
         self.landmark_xy[:, : len(self._fixed_xy)] = self._fixed_xy
         self.landmark_kind[:, : len(self._fixed_xy)] = self._fixed_kind
         self._landmarks: dict[tuple[int, int], tuple[np.ndarray, np.ndarray]] = {}
+        self._changed = np.zeros(self.batch, bool)  # the row's landmarks were changed (fixed ones to restore)
         for a in (self.goal_xy, self.goal_r, self.landmark_ids):
             a.flags.writeable = False
         G = len(self.goal_xy)  # goal buffers (the count may change with a phase's params)
@@ -164,14 +166,25 @@ class Arena(World):
             self._landmarks[key] = (xy, kinds)
         return self._landmarks[key]
 
+    def placed_landmarks(self, row: int, k: int) -> np.ndarray:
+        """(L, 2): every landmark (fixed, then random) of layout ``k`` of ``row`` as the world places it, its
+        ``landmark_changes`` applied (a removed one is NaN)."""
+        self._place_landmarks(row, k)
+        return self.landmark_xy[row].copy()
+
     def _place_landmarks(self, row: int, k: int) -> None:
         p = self.params
-        if p.layout is None or p.layout.landmarks is None:
-            return
-        xy, kinds = self.landmarks_of(row, k)
         first = len(self._fixed_xy)
-        self.landmark_xy[row, first:] = xy
-        self.landmark_kind[row, first:] = kinds
+        if p.layout is not None and p.layout.landmarks is not None:
+            xy, kinds = self.landmarks_of(row, k)
+            self.landmark_xy[row, first:] = xy
+            self.landmark_kind[row, first:] = kinds
+        if p.landmark_changes or self._changed[row]:
+            self.landmark_xy[row, :first] = self._fixed_xy
+            self._changed[row] = bool(p.landmark_changes)
+            if p.landmark_changes:
+                layout = 0 if p.layout is None or p.layout.per == "run" else k
+                apply_changes(p, self.landmark_xy[row], self.landmark_ids, self.seed, int(self.runs[row]), layout)
 
     def _space(self, row: int, obstacles: list, pose: np.ndarray) -> None:
         p = self.params
