@@ -66,8 +66,8 @@ class ActionValueParams(Params):
     actions: int = Field(ge=2, description="number of discrete actions (0..actions−1)")
     gamma: float = Field(1.0, ge=0.0, le=1.0, description="discount factor γ")
     lam: float = Field(0.0, ge=0.0, le=1.0, description="trace decay λ")
-    lr: Rate = Field(0.1, description="step size α (may be a schedule); a CMAC's features are 1/T, so "
-                     "S&B's per-tile step α'/T with binary features is α = T·α' here (docs/modules.md)")
+    lr: Rate = Field(0.1, description="step size α (may be a schedule); a CMAC's features are 1/T, so S&B's "
+                     "c/T on binary tiles (fig. 10.2's 0.5/8) is lr = T·c here (docs/modules.md)")
     trace: Literal["accumulating", "replacing"] = Field(
         "accumulating", description="accumulating: z ← γλz + φ; replacing: z[i, a] ← φ_i where φ_i ≠ 0")
     policy: Literal["epsilon_greedy", "softmax"] = Field("epsilon_greedy", description="how actions are chosen")
