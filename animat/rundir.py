@@ -98,7 +98,7 @@ def atomic_write(path: Path, data: str | bytes) -> None:
     (:func:`shown`)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    fd, tmp = _open_temp(path)
     try:
         with os.fdopen(fd, "wb") as fh:
             fh.write(_utf8(data) if isinstance(data, str) else data)
@@ -110,6 +110,12 @@ def atomic_write(path: Path, data: str | bytes) -> None:
         except OSError:
             pass
         raise
+
+
+def _open_temp(path: Path) -> tuple[int, str]:
+    """A new temporary file beside ``path`` (its descriptor and name): every file of a run directory
+    starts here, which is where the fault tests put a full or read-only disk."""
+    return tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
 
 
 def atomic_savez(path: Path, arrays: dict[str, np.ndarray]) -> None:

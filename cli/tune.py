@@ -35,8 +35,10 @@ def tune(
     from animat.cli.common import fail as _fail
     from animat.cli.common import stop
     from animat.dsl import ScenarioError
-    from animat.tune import TuneMissing, load_plan, load_source, new_tune_dir, require_optuna
+    from animat.rundir import RunDirError
+    from animat.tune import TuneDirError, TuneMissing, load_plan, load_source, new_tune_dir, require_optuna
     from animat.tune import tune as run_tune
+    from animat.tune.study import StudyError
 
     try:
         require_optuna()
@@ -59,9 +61,8 @@ def tune(
     if resume is not None:
         try:
             source = load_source(resume)
-        except (OSError, ValueError) as exc:
-            typer.echo(f"{resume}: not a tuning run directory ({exc})", err=True)
-            raise typer.Exit(2) from None
+        except TuneDirError as exc:
+            stop(str(exc))
         source["sets"] = list(source["sets"]) + list(set_)
     elif file is None:
         typer.echo("give a tuning file (or --resume DIR)", err=True)
@@ -79,7 +80,10 @@ def tune(
         plan, subjects = load_plan(source["file"], source["text"], source["sets"], source["variants"])
     except ScenarioError as exc:
         _fail(exc)
-    path = resume if resume is not None else new_tune_dir(plan, source["text"], out or Path("runs"))
+    try:
+        path = resume if resume is not None else new_tune_dir(plan, source["text"], out or Path("runs"))
+    except OSError as exc:
+        stop(f"{exc.filename or out}: cannot make the tuning run directory ({exc.strerror}); choose another --out")
     if not quiet:
         spec = plan.spec
         typer.echo(f"tuning {', '.join(s.name for s in subjects)}: {spec.settings} settings × {spec.runs} seeds "
@@ -94,13 +98,20 @@ def tune(
         if not quiet and slots > 1:
             typer.echo(f"{slots} settings at once on {engine.name}")
         outcome = run_tune(plan, subjects, source, path, storage=storage, progress=not quiet, echo=typer.echo,
-                           join=join is not None, workers=slots, backend=engine)
-    except BackendError as exc:
+                           join=join is not None, workers=slots, backend=engine,
+                           resume=resume is not None and join is None)
+    except (BackendError, RunDirError, StudyError) as exc:
         stop(str(exc))
     finally:
         engine.close()
     if outcome.status == "interrupted":
         typer.echo(f"interrupted: resume with  animat tune --resume {path}")
+    elif outcome.status == "halted":
+        typer.echo(f"tuning stopped: {outcome.why}\nthe settings it stopped were queued again and count toward no "
+                   f"budget: make room (or fix the permissions) and continue with  animat tune --resume {path}",
+                   err=True)
+    elif outcome.status == "failed":
+        typer.echo(outcome.why, err=True)
     elif join is not None:
         typer.echo(f"done: every study of {path} has its settings")
     else:

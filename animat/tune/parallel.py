@@ -24,6 +24,7 @@ the settings that reported before it.
 from __future__ import annotations
 
 import os
+import signal
 import socket
 import time
 from collections.abc import Callable
@@ -51,19 +52,50 @@ class Flight:
     tasks: list = field(default_factory=list)
 
 
+def halt(holder: dict, why: str) -> None:
+    """Stop the study for a reason outside the scenario (``why``): every setting in flight stops at the end
+    of its tick, as on Ctrl-C, and is queued again; the first reason is the one reported."""
+    from animat.signals import request_stop
+
+    holder.setdefault("halted", why)
+    request_stop(holder)
+    for pid in holder.get("pids", []):
+        try:
+            os.kill(pid, signal.SIGINT)
+        except OSError:
+            pass
+
+
 def run_studies(plan: Plan, subjects: list[Subject], studies: list, outs: list[Path], holder: dict,
                 echo: Callable[[str], None], wait: bool = True, backend=None, slots: int = 1) -> str:
     """Evaluate settings until every subject's budget is used, ``slots`` at a time, each new one for
     the subject with the fewest so far (running ones included): stopped at any time, the variants
     have had (nearly) equal budgets. ``wait``: then wait for other processes' settings of these
-    studies. Returns ``complete`` or ``interrupted`` (the settings in flight are then marked failed
-    in their study and queued again with the same params, to resume from their checkpoints)."""
+    studies. Returns ``complete``, ``interrupted`` or ``halted`` (``holder["halted"]`` says why: a job
+    or this process could not write, a worker was lost, the study's database failed); the settings in
+    flight are then marked failed in their study and queued again with the same params, to resume from
+    their checkpoints, and count toward no budget."""
     from animat.backends import make_backend
+    from animat.rundir import RunDirError
+
+    from .study import fault_text, outside, storage_errors
 
     backend = backend or make_backend("local", workers=1)
     budget = plan.spec.settings
     flights: list[Flight] = []
     owner: dict[int, Flight] = {}  # id(task) → its setting
+    asked: list[tuple[int, Any]] = []  # (subject, trial) of every trial this process asked
+    faults = (OSError, RunDirError, *storage_errors())
+
+    def guarded(step: Callable[..., list]) -> Callable[..., list]:
+        """A step of the driver whose file or database write failed halts the study (exit 2, resumable)."""
+        def run(*args) -> list:
+            try:
+                return step(*args)
+            except faults as exc:
+                halt(holder, fault_text(exc))
+                return []
+        return run
 
     def send(f: Flight, tasks: list) -> list:
         f.tasks, f.outstanding = tasks, len(tasks)  # f.tasks keeps them alive: their ids stay theirs
@@ -86,6 +118,7 @@ def run_studies(plan: Plan, subjects: list[Subject], studies: list, outs: list[P
             trials = []
             for _ in range(min(plan.spec.batch, budget - used(studies[i]))):
                 trial = studies[i].ask(distributions(subjects[i].space))
+                asked.append((i, trial))
                 trial.set_user_attr("host", socket.gethostname())
                 trial.set_user_attr("pid", os.getpid())
                 trials.append(trial)
@@ -105,7 +138,10 @@ def run_studies(plan: Plan, subjects: list[Subject], studies: list, outs: list[P
     def then(result) -> list:
         f = owner.pop(id(result.task))
         f.outstanding -= 1
-        if result.status == "failed" and f.error is None:
+        if result.status == "failed" and (why := outside(result.error)):
+            f.stopped = True  # no result: the setting is queued again (below) and the study stops
+            halt(holder, why)
+        elif result.status == "failed" and f.error is None:
             f.error = result.error
         elif result.status == "interrupted":
             f.stopped = True
@@ -118,17 +154,12 @@ def run_studies(plan: Plan, subjects: list[Subject], studies: list, outs: list[P
         land(f)
         return launch()
 
-    tasks = launch()
+    tasks = guarded(launch)()
     if tasks:
-        backend.run(tasks, lambda trials, ticks: None, holder, then)
-    from optuna.trial import TrialState
-
-    for f in list(flights):  # interrupted: failed in the study, queued again with the same params (in order)
-        flights.remove(f)
-        for trial, ev in zip(f.trials, evaluations(f), strict=True):
-            _attrs(trial, ev)
-            studies[f.index].tell(trial, state=TrialState.FAIL)
-            studies[f.index].enqueue_trial(trial.params, user_attrs={"resumes": trial.number})
+        backend.run(tasks, lambda trials, ticks: None, holder, guarded(then))
+    guarded(_requeue)(plan, studies, flights, asked, holder.get("halted"))
+    if holder.get("halted"):
+        return "halted"
     if holder["interrupt"]:
         return "interrupted"
     while wait and any(others_running(st) for st in studies):  # another process still evaluates settings
@@ -136,6 +167,29 @@ def run_studies(plan: Plan, subjects: list[Subject], studies: list, outs: list[P
             return "interrupted"
         time.sleep(2.0)
     return "complete"
+
+
+def _requeue(plan: Plan, studies: list, flights: list[Flight], asked: list, why: str | None) -> list:
+    """Settings that did not end (interrupted, or stopped by a fault): failed in their study and queued
+    again with the same params, in order; a trial whose ending could not be told (its database write
+    failed) is failed and queued the same way. ``why``: the fault, recorded on each."""
+    from optuna.trial import TrialState
+
+    for f in list(flights):
+        flights.remove(f)
+        for trial, ev in zip(f.trials, evaluations(f), strict=True):
+            _attrs(trial, ev)
+            if why:
+                trial.set_user_attr("outside", why)
+            studies[f.index].tell(trial, state=TrialState.FAIL)
+            studies[f.index].enqueue_trial(trial.params, user_attrs={"resumes": trial.number})
+    for i, trial in asked:
+        if studies[i].get_trials(deepcopy=False)[trial.number].state == TrialState.RUNNING:
+            if why:
+                trial.set_user_attr("outside", why)
+            studies[i].tell(trial, state=TrialState.FAIL)
+            studies[i].enqueue_trial(trial.params, user_attrs={"resumes": trial.number})
+    return []
 
 
 def evaluations(f: Flight) -> list[Evaluation]:

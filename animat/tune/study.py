@@ -9,6 +9,7 @@ storage works on the same study: a resumed run, or a second process joining it.
 
 from __future__ import annotations
 
+import builtins
 import hashlib
 import json
 import math
@@ -26,34 +27,166 @@ from animat.metrics import stat
 
 from .subject import Plan, Subject
 
+DEFAULT_STORAGE = "study.db"  # tune.json's storage: study.db of the tuning run directory, wherever it is
+
+
+class StudyError(Exception):
+    """A study that cannot be used (its storage missing, empty, damaged or unwritable, or made for another
+    space): exit 2, the message says which and what to do."""
+
 
 def storage_url(out: Path) -> str:
     return f"sqlite:///{Path(out).resolve() / 'study.db'}"
 
 
-def open_study(plan: Plan, subject: Subject, storage: str):
-    """The subject's study in ``storage`` (created on first use), with the plan's sampler and pruner."""
+def stored_storage(storage: str | None) -> str:
+    """What tune.json records: the default storage as ``study.db`` (relative to the tuning run directory,
+    so that a copied or moved directory uses its own), any other URL as given."""
+    return storage or DEFAULT_STORAGE
+
+
+def storage_of(recorded: str | None, out: Path) -> str:
+    """The storage URL of a tuning run directory from what its tune.json records."""
+    return storage_url(out) if recorded in (None, DEFAULT_STORAGE) else recorded
+
+
+def check_resumable(storage: str, out: Path) -> None:
+    """On --resume: the default study.db must be there and hold a study (a missing or empty one would
+    silently start the study again)."""
+    if storage != storage_url(out):
+        return
+    db = Path(out) / "study.db"
+    if not db.is_file():
+        raise StudyError(f"{db}: missing; it holds the studies' settings, so the tuning run cannot be resumed "
+                         "without it: restore it, or tune again into a new directory")
+    if db.stat().st_size == 0:
+        raise StudyError(f"{db}: empty (0 bytes); it held the studies' settings: restore it, or tune again "
+                         "into a new directory")
+
+
+def storage_errors() -> tuple[type[BaseException], ...]:
+    """What the study's storage raises when its database is damaged, full or read-only."""
+    import optuna
+    from sqlalchemy.exc import SQLAlchemyError
+
+    return (SQLAlchemyError, optuna.exceptions.StorageInternalError)
+
+
+def storage_problem(exc: BaseException, storage: str) -> str:
+    """A storage error as a sentence naming the database."""
+    orig = getattr(exc, "orig", None)
+    why = (str(orig or exc).splitlines() or [type(exc).__name__])[0]
+    return f"{_where(storage)}: the study's database cannot be used ({why})"
+
+
+def space_text(space: dict) -> str:
+    """A search space as one line, to tell two apart: ``path: kind [lo, hi]; ...`` in path order."""
+    return "; ".join(f"{path}: {r.kind} {r.choice if r.kind == 'choice' else r.bounds}"
+                     for path, r in sorted(space.items()))
+
+
+def open_study(plan: Plan, subject: Subject, storage: str, replay: bool = True):
+    """The subject's study in ``storage`` (created on first use), with the plan's sampler and pruner.
+
+    The sampler draws what an uninterrupted study draws: seeded with the tuning seed and advanced past
+    the settings the study's trials already drew (``replay``; exact for ``sampler: random``, and for TPE
+    at ``--workers 1``), so a resumed study goes on as if never stopped. ``replay=False`` (a process
+    joining a running study) seeds it past the trials there instead, so that it does not draw the
+    settings the driver draws next. A study of the same name made for another space or objective is a
+    :class:`StudyError` naming both."""
     import optuna
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     warnings.filterwarnings("ignore", category=optuna.exceptions.ExperimentalWarning)
     spec = plan.spec
     rdb = _storage(storage)
-    try:  # a resumed study: seed the sampler past the settings already drawn, not the same ones again
-        done = len(optuna.load_study(study_name=subject.name, storage=rdb).trials)
+    try:
+        old = optuna.load_study(study_name=subject.name, storage=rdb)
     except KeyError:
-        done = 0
-    seed = plan.tune_seed + done
-    if spec.sampler == "random":
-        sampler = optuna.samplers.RandomSampler(seed=seed)
-    else:  # constant_liar: a setting still being evaluated (by a worker of this process or by another
-        # process) counts as a bad one, so a setting asked while others run is not drawn next to them
-        sampler = optuna.samplers.TPESampler(seed=seed, n_startup_trials=spec.startup, multivariate=True,
-                                             constant_liar=True)
+        old = None
+    here = {"space": space_text(subject.space), "objective_spec": objective_text(plan)}
+    if old is not None:
+        _same_study(old, here, subject, storage)
+    trials = old.get_trials(deepcopy=False) if old is not None else []
+    sampler = make_sampler(plan, plan.tune_seed if replay else plan.tune_seed + 1_000_003 + len(trials))
+    if replay and trials:
+        _advance(sampler, trials, subject, spec.objective.direction)
     pruner = (optuna.pruners.MedianPruner(n_startup_trials=5, n_warmup_steps=0) if spec.pruner == "median"
               else optuna.pruners.NopPruner())
-    return optuna.create_study(study_name=subject.name, storage=rdb, sampler=sampler, pruner=pruner,
-                               direction=spec.objective.direction, load_if_exists=True)
+    study = optuna.create_study(study_name=subject.name, storage=rdb, sampler=sampler, pruner=pruner,
+                                direction=spec.objective.direction, load_if_exists=True)
+    if old is None:
+        for key, value in here.items():
+            study.set_user_attr(key, value)
+    return study
+
+
+def objective_text(plan: Plan) -> str:
+    o = plan.spec.objective
+    where = "".join(f" where {k}={v!r}" for k, v in o.where.items())
+    return f"{o.direction} {o.summary} {o.metric}{where}"
+
+
+def _same_study(old, here: dict, subject: Subject, storage: str) -> None:
+    """Refuse a stored study made for another space or objective (its trials would count toward this
+    budget with params this space does not have)."""
+    from .space import distributions
+
+    attrs = old.user_attrs
+    had = {"space": attrs.get("space"), "objective_spec": attrs.get("objective_spec")}
+    if had["space"] is None:  # a study from before spaces were recorded: its trials' distributions tell
+        dists = distributions(subject.space)
+        drawn = [t for t in old.get_trials(deepcopy=False) if t.distributions]
+        if any(t.distributions != dists for t in drawn):
+            had["space"] = "; ".join(f"{p}: {d}" for p, d in sorted(drawn[0].distributions.items()))
+        else:
+            had["space"] = here["space"]
+    differ = [k for k in ("space", "objective_spec") if had[k] is not None and had[k] != here[k]]
+    if differ:
+        names = {"space": "space", "objective_spec": "objective"}
+        what = " and ".join(names[k] for k in differ)
+        lines = "".join(f"\n  stored {names[k]}: {had[k]}\n  this {names[k]}: {here[k]}" for k in differ)
+        raise StudyError(f"{_where(storage)}: a study named '{subject.name}' was made with another "
+                         f"{what}; its settings cannot count toward this one:{lines}\ntune into a new directory (or "
+                         "give another --storage)")
+
+
+def _where(storage: str) -> str:
+    """The database a storage URL names (its file for SQLite)."""
+    return storage.removeprefix("sqlite:///") if storage.startswith("sqlite:///") else storage
+
+
+def make_sampler(plan: Plan, seed: int):
+    import optuna
+
+    if plan.spec.sampler == "random":
+        return optuna.samplers.RandomSampler(seed=seed)
+    # constant_liar: a setting still being evaluated (by a worker of this process or by another
+    # process) counts as a bad one, so a setting asked while others run is not drawn next to them
+    return optuna.samplers.TPESampler(seed=seed, n_startup_trials=plan.spec.startup, multivariate=True,
+                                      constant_liar=True)
+
+
+def _advance(sampler, trials: list, subject: Subject, direction: str) -> None:
+    """Draw, in a study in memory, what each of ``trials`` that the sampler drew (not a queued one) drew,
+    with the trials before it as history: the sampler's random state is then where it was after them."""
+    import optuna
+    from optuna.trial import TrialState
+
+    from .space import distributions
+
+    dists = distributions(subject.space)
+    shadow = optuna.create_study(sampler=sampler, direction=direction)
+    for t in sorted(trials, key=lambda t: t.number):
+        if t.state == TrialState.WAITING:
+            continue
+        if "fixed_params" not in t.system_attrs:  # drawn by the sampler, not queued (a baseline, a resumed one)
+            shadow.tell(shadow.ask(dists), state=TrialState.FAIL)
+        shadow.add_trial(t)
+    if hasattr(sampler, "_search_space"):  # TPE caches the search space of the one study it served: the shadow
+        from optuna.search_space import IntersectionSearchSpace
+
+        sampler._search_space = IntersectionSearchSpace(include_pruned=True)
 
 
 def _storage(url: str):
@@ -196,6 +329,37 @@ def _alive(pid: int) -> bool:
     except PermissionError:
         return True
     return True
+
+
+_OS_ERRORS = {c.__name__ for c in vars(builtins).values() if isinstance(c, type) and issubclass(c, OSError)} | {
+    "RunDirError", "MemoryError"}
+
+
+def outside(error: dict | None) -> str | None:
+    """Why a job failed for a reason outside the scenario — the disk (full, read-only), another I/O error,
+    the machine's memory, a worker lost twice — as a sentence, or ``None`` for a failure of the scenario's
+    own (an exception of a module, a NaN). Such a setting is no result: it is queued again, not counted."""
+    if not error:
+        return None
+    text = str(error.get("error") or "")
+    name = text.split(":", 1)[0]
+    if name in _OS_ERRORS:
+        return _advice_dropped(text[len(name) + 2:] if name == "RunDirError" else text)
+    if not error.get("traceback"):  # no exception of the job's own: the backend lost its worker
+        return text or "a worker was lost"
+    return None
+
+
+def fault_text(exc: BaseException) -> str:
+    """An exception of the tuning process's own files as a sentence (no advice meant for ``animat run``)."""
+    if isinstance(exc, OSError):
+        return f"{exc.filename or 'a file'}: {exc.strerror or exc}"
+    return _advice_dropped(str(exc))
+
+
+def _advice_dropped(text: str) -> str:
+    """A run directory's error without its advice (``animat run --resume``: a tune resumes otherwise)."""
+    return text.split("; nothing was left half-written")[0]
 
 
 def spent(t) -> bool:

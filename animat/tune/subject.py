@@ -14,6 +14,7 @@ from pydantic import ValidationError
 from animat.dsl.errors import Problem, ScenarioError
 from animat.dsl.loader import Document, apply_overrides, load_text
 from animat.dsl.tune import ParamRange, TuneSpec
+from animat.rundir import name_problem
 
 from .space import SCHEDULE_KINDS, applicable, lookup, write_setting
 
@@ -110,6 +111,8 @@ def load_plan(file: str, text: str, sets: list[str], variants: list[str]) -> tup
         spec = TuneSpec.model_validate(data["tune"])
     except ValidationError as exc:
         raise ScenarioError(_tune_problems(exc, doc)) from None
+    if problems := size_problems(spec, doc):
+        raise ScenarioError(problems)
     base = Path(file).parent
     if variants:
         paths = [(v, ("--variants",)) for v in variants]
@@ -156,10 +159,33 @@ def load_plan(file: str, text: str, sets: list[str], variants: list[str]) -> tup
         raise ScenarioError([doc.problem(("tune", "confirm", "runs"), "the confirmation needs at least 2 runs "
                                          "for an interval (the scenario has 1; give confirm: {runs: N})")])
     name = str(data.get("name") or subjects[0].name)
+    if (why := name_problem(name)) is not None:  # the tuning run directory is runs/<name>/...
+        raise ScenarioError([doc.problem(("name",), f"the name names the tuning run's folder: {why}")])
     plan = Plan(spec, tune_seed, confirm_seed, confirm_runs, name)
     for s in subjects:
         _check_subject(plan, s, doc)
     return plan, subjects
+
+
+MAX_SETTINGS = 10_000  # settings per variant: each keeps its folder of jobs, each is a row of the study
+
+
+def size_problems(spec: TuneSpec, doc: Document) -> list[Problem]:
+    """A budget past the stated bounds, refused before any scenario is validated or any setting runs: more
+    than MAX_SETTINGS settings, more than MAX_RUNS tuning seeds or confirmation runs."""
+    from animat.dsl.limits import MAX_RUNS
+
+    out = []
+    if spec.settings > MAX_SETTINGS:
+        out.append(doc.problem(("tune", "settings"), f"{spec.settings:,} settings (× {spec.runs:,} tuning seeds = "
+                               f"{spec.settings * spec.runs:,} runs per variant, each setting with its own folder "
+                               f"of jobs); the limit is {MAX_SETTINGS:,}"))
+    if spec.runs > MAX_RUNS:
+        out.append(doc.problem(("tune", "runs"), f"{spec.runs:,} tuning seeds per setting; the limit is {MAX_RUNS:,}"))
+    if spec.confirm.runs is not None and spec.confirm.runs > MAX_RUNS:
+        out.append(doc.problem(("tune", "confirm", "runs"), f"{spec.confirm.runs:,} confirmation runs; the limit "
+                               f"is {MAX_RUNS:,}"))
+    return out
 
 
 def _subject(file: str, text: str, doc: Document, spec: TuneSpec, tune_doc: Document) -> Subject:
@@ -228,6 +254,13 @@ def _check_subject(plan: Plan, s: Subject, tune_doc: Document) -> None:
                      for msg in batch_problems(s)]
     if problems:
         raise ScenarioError(problems)
+    for key, seed, runs in ((("tune", "runs"), plan.tune_seed, spec.runs),
+                            (("tune", "confirm", "runs"), plan.confirm_seed, plan.confirm_runs)):
+        try:  # the runs as such (a batch's memory, the jobs), before any setting is written in
+            validate(s.document({}, seed, runs, spec.objective.where, bare=True))
+        except ScenarioError as exc:
+            msgs = "; ".join(f"{p.path}: {p.message}" for p in exc.problems)
+            raise ScenarioError([tune_doc.problem(key, f"{runs:,} runs make {s.name} invalid: {msgs}")]) from None
     for path, r in s.space.items():
         for value in (r.choice if r.kind == "choice" else r.bounds):
             doc = s.document({path: value}, plan.tune_seed, spec.runs, spec.objective.where, bare=True)
