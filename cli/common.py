@@ -17,16 +17,26 @@ def fail(exc: BaseException) -> NoReturn:
     raise typer.Exit(2)
 
 
-def load(file: Path, sets: list[str], quick: bool):
+def load(file: Path, sets: list[str], quick: bool, quiet: bool = False):
+    """The validated scenario (exit 2 with its located problems otherwise); its warnings printed on stderr
+    unless ``quiet``."""
     from animat.dsl import ScenarioError, load_scenario
     from animat.preload import check
 
     try:
         scenario = load_scenario(str(file), sets or [], quick=quick)
         check(scenario)  # load: sources read and their shapes checked, as part of validation
-        return scenario
     except ScenarioError as exc:
         fail(exc)
+    if not quiet:
+        warn(scenario.warnings)
+    return scenario
+
+
+def warn(problems: list) -> None:
+    """Each warning as ``file:line:col: warning: path: message`` on stderr."""
+    for p in problems:
+        typer.echo(f"{p.file}:{p.line}:{p.col}: warning: {p.path}: {p.message}", err=True)
 
 
 def open_run_dir(path: Path, what: str = "a run directory"):

@@ -183,7 +183,7 @@ def run(
     if file is None:
         typer.echo("give a scenario file (or --resume DIR)", err=True)
         raise typer.Exit(2)
-    scenario = _load(file, set_, quick)
+    scenario = _load(file, set_, quick, quiet)
     source = {"file": str(file), "text": _text(file), "sets": set_, "quick": quick}
     _execute(scenario, source, out, None, workers, batch, quiet, not no_figures, backend, address)
 
@@ -294,7 +294,7 @@ def sweep(
 ) -> None:
     """Run a grid of cells (the scenario's sweep: plus --grid), each with its seeds."""
     sets = list(set_) + _grid_sets(grid)
-    scenario = _load(file, sets, quick)
+    scenario = _load(file, sets, quick, quiet)
     source = {"file": str(file), "text": _text(file), "sets": sets, "quick": quick}
     _execute(scenario, source, out, None, workers, batch, quiet, not no_figures, backend, address)
 

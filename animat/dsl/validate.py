@@ -44,6 +44,7 @@ class Scenario:
     figures: list = field(default_factory=list)  # validated figures (animat.figure.Figure), one per entry
     preload: dict[str, dict] | None = None  # module -> loaded state, filled by animat/preload.py
     phase_module_params: list[dict[str, BaseModel]] = field(default_factory=list)  # per phase: its overrides
+    warnings: list[Problem] = field(default_factory=list)  # legal but probably a mistake (likely_mistakes.py)
 
     @property
     def name(self) -> str:
@@ -220,11 +221,23 @@ def _validate(doc: Document, axes: list[str] | None) -> Scenario:
     graph, gproblems = build_graph(world, modules, spec.agent, doc)
     problems += gproblems
     figures: list = []
+    warned: list[Problem] = []
+    top = axes is None  # not one cell of a sweep: warnings are said here, once
     if graph is not None:
         axes = list(spec.sweep) if axes is None else axes
-        problems += _check_refs(spec, graph, world_cls, doc, axes)
-        figures, fproblems = _check_figures(spec, graph, world_cls, doc, axes)
+        reads: set[str] = set()
+        asked: dict[int, set[str]] = {}
+        problems += _check_refs(spec, graph, world_cls, doc, axes, reads)
+        figures, fproblems = _check_figures(spec, graph, world_cls, doc, axes, reads, asked)
         problems += fproblems
+        from .indices import index_problems
+
+        index_errors, index_warnings = index_problems(spec, figures, doc, top)
+        problems += index_errors
+        if top:
+            from .likely_mistakes import likely_mistakes
+
+            warned = index_warnings + likely_mistakes(spec, graph, figures, asked, reads, doc)
         problems += size_problems(spec, graph, doc)
         problems += _frozen_problems(spec, doc)
         problems += _phase_command_problems(spec, graph, world, doc)
@@ -234,10 +247,15 @@ def _validate(doc: Document, axes: list[str] | None) -> Scenario:
     if problems:
         raise ScenarioError(_said_once(problems))
     scenario = Scenario(doc, spec, world_cls, world_params, phase_world_params, module_classes,
-                        module_params, graph, figures=figures, phase_module_params=phase_modules)
+                        module_params, graph, figures=figures, phase_module_params=phase_modules,
+                        warnings=[] if spec.warnings == "ignore" else sorted(set(warned), key=_order))
     if spec.sweep:
         scenario.cells = _cells(scenario, doc)
     return scenario
+
+
+def _order(p: Problem) -> tuple:
+    return (p.file, p.line, p.col, p.message)
 
 
 def _scenario_folder(doc: Document) -> Path | None:
@@ -390,12 +408,15 @@ def _params(cls, raw: dict, doc: Document, path: tuple, problems: list, only: se
     return None if bad else params
 
 
-def _port_checker(graph: Graph, doc: Document, problems: list[Problem]):
+def _port_checker(graph: Graph, doc: Document, problems: list[Problem], reads: set[str] | None = None):
     """``port(text, path, scalar=False)``: the shape of the port ``text`` names, or None after
-    reporting at ``path`` why it names none (or is not the scalar asked for)."""
+    reporting at ``path`` why it names none (or is not the scalar asked for); each port asked
+    about is added to ``reads``."""
     from ..graph import parse_ref
 
     def port(text: str, path: tuple, scalar: bool = False):
+        if reads is not None:
+            reads.add(str(text))
         ref = parse_ref(text)
         if ref is None or ref.delayed:
             problems.append(doc.problem(path, f"expected module.port or world.output, got {text!r}"))
@@ -412,10 +433,11 @@ def _port_checker(graph: Graph, doc: Document, problems: list[Problem]):
     return port
 
 
-def _check_refs(spec: ScenarioSpec, graph: Graph, world_cls, doc: Document, axes: list[str]) -> list[Problem]:
+def _check_refs(spec: ScenarioSpec, graph: Graph, world_cls, doc: Document, axes: list[str],
+                reads: set[str] | None = None) -> list[Problem]:
     """The references of metrics, records, stop criteria and expectations (figures: _check_figures)."""
     problems: list[Problem] = []
-    port = _port_checker(graph, doc, problems)
+    port = _port_checker(graph, doc, problems, reads)
     seen: set = set()
     for i, m in enumerate(spec.metrics):
         path = ("metrics", i)
@@ -477,8 +499,9 @@ def _check_refs(spec: ScenarioSpec, graph: Graph, world_cls, doc: Document, axes
     return problems
 
 
-def _check_figures(spec: ScenarioSpec, graph: Graph, world_cls, doc: Document,
-                   axes: list[str]) -> tuple[list, list[Problem]]:
+def _check_figures(spec: ScenarioSpec, graph: Graph, world_cls, doc: Document, axes: list[str],
+                   reads: set[str] | None = None, asked: dict[int, set[str]] | None = None
+                   ) -> tuple[list, list[Problem]]:
     """Each ``figures:`` entry validated by its kind's model, then checked by the kind itself
     (:class:`animat.figure.Figure`): the validated figures, and the problems."""
     from ..figure import FigureContext
@@ -486,7 +509,7 @@ def _check_figures(spec: ScenarioSpec, graph: Graph, world_cls, doc: Document,
     from .columns import metric_columns
 
     problems: list[Problem] = []
-    port = _port_checker(graph, doc, problems)
+    port = _port_checker(graph, doc, problems, reads)
     metric_names = [c.name for c in metric_columns(spec, graph.shapes, tuple(world_cls.events))]
     phases = [p.name for p in spec.schedule.phases]
     recorded = {r.port for r in spec.record}
@@ -508,10 +531,27 @@ def _check_figures(spec: ScenarioSpec, graph: Graph, world_cls, doc: Document,
         except ValidationError as exc:
             problems.extend(pydantic_problems(exc, doc, path, cls))
             continue
-        fig.check(FigureContext(doc, path, port, metric_names, recorded, axes, phases, world_cls.type_name,
+        seen = _Asked(recorded)  # the recorded ports the kind asks about: what it will draw from
+        fig.check(FigureContext(doc, path, port, metric_names, seen, axes, phases, world_cls.type_name,
                                 frozenset(world_cls.capabilities), problems))
+        if asked is not None:
+            asked[len(figures)] = seen.asked
+        if reads is not None:
+            reads.update(seen.asked)
         figures.append(fig)
     return figures, problems
+
+
+class _Asked(set):
+    """The recorded ports, remembering which a figure kind asked about (``port in recorded``)."""
+
+    def __init__(self, items):
+        super().__init__(items)
+        self.asked: set[str] = set()
+
+    def __contains__(self, port: object) -> bool:
+        self.asked.add(str(port))
+        return super().__contains__(port)
 
 
 def _cells(scenario: Scenario, doc: Document) -> list[dict[str, Any]]:
