@@ -26,7 +26,7 @@ from typing import Any, ClassVar
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from .errors import Problem, suggest
-from .rundir import name_problem
+from .filenames import name_problem
 
 
 @dataclass

@@ -125,7 +125,7 @@ class MetricSpec(Strict):
     @classmethod
     def _plain_name(cls, v: str) -> str:
         """A metric's name may become a file name (a figure's default NN-kind-metric.png): a plain name."""
-        from ..rundir import name_problem
+        from ..filenames import name_problem
 
         why = name_problem(v)
         if why is not None:

@@ -83,7 +83,8 @@ def by_id(ids: np.ndarray, xy: np.ndarray) -> dict[int, np.ndarray]:
 
 
 @pytest.mark.parametrize("override, message", [
-    (", modules: {nort: {noise: 0.5}}", "schedule.phases[1].modules.nort: unknown module 'nort'; did you mean 'north'?"),
+    (", modules: {nort: {noise: 0.5}}",
+     "schedule.phases[1].modules.nort: unknown module 'nort'; did you mean 'north'?"),
     (", modules: {north: {noise: -1}}", "schedule.phases[1].modules.north.noise: "),
     (", modules: {north: {inputs: {}}}", "schedule.phases[1].modules.north.inputs: a phase overrides params only; "
                                          "'inputs' is the same in every phase"),
