@@ -32,6 +32,9 @@ def index_problems(spec: Any, figures: list, doc: Document, top: bool = True) ->
     trials = phase_trials(spec)
     cells = math.prod(len(v) for v in spec.sweep.values()) if spec.sweep else 1
 
+    def overridden(*paths: tuple) -> bool:
+        return any(doc.where(p)[0] == "--set" for p in paths)
+
     def trial_index(path: tuple, k: int, phase: str | None, then: str) -> None:
         names = [phase] if phase in trials else list(trials)
         n, key = max((trials[name] for name in names), key=lambda t: t[0])
@@ -57,12 +60,20 @@ def index_problems(spec: Any, figures: list, doc: Document, top: bool = True) ->
         path = ("figures", i)
         run = getattr(fig, "run", None)
         if isinstance(run, int) and run >= spec.runs:
-            errors.append(doc.problem(path + ("run",), f"run {run} (0-based) is not a run: the scenario has "
-                                      f"{spec.runs} run{'s' if spec.runs != 1 else ''}"))
+            if overridden(("runs",)):
+                warnings.append(doc.problem(path + ("run",), f"run {run} (0-based) is not a run of this run, which "
+                                            f"an override shortened to {spec.runs}: the figure is skipped"))
+            else:
+                errors.append(doc.problem(path + ("run",), f"run {run} (0-based) is not a run: the scenario has "
+                                          f"{spec.runs} run{'s' if spec.runs != 1 else ''}"))
         cell = getattr(fig, "cell", None)
         if top and isinstance(cell, int) and cell >= cells:
-            errors.append(doc.problem(path + ("cell",), f"cell {cell} (0-based) is not a sweep cell: the "
-                                      f"scenario has {cells}"))
+            if overridden(("sweep",), *(("sweep", a) for a in spec.sweep or {})):
+                warnings.append(doc.problem(path + ("cell",), f"cell {cell} (0-based) is not a sweep cell of this "
+                                            f"run, which an override shortened to {cells}: the figure is skipped"))
+            else:
+                errors.append(doc.problem(path + ("cell",), f"cell {cell} (0-based) is not a sweep cell: the "
+                                          f"scenario has {cells}"))
         phase = getattr(fig, "phase", None)
         at = getattr(fig, "at", None)
         for j, k in enumerate(at if isinstance(at, list) else []):

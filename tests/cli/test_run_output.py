@@ -12,6 +12,7 @@ from importlib.metadata import version
 from pathlib import Path
 
 import numpy as np
+from conftest import cpu_seconds, wait_until
 from typer.testing import CliRunner
 
 from animat.cli.main import _summary_line, app
@@ -50,10 +51,9 @@ def test_ctrl_c_says_interrupted_first_judges_nothing_and_exits_promptly(tmp_pat
     args = ["run", str(REPEATED), "--out", str(out), "--workers", "1", "--set", "runs=100"]  # ~20 s uncut
     proc = subprocess.Popen([sys.executable, "-m", "animat.cli.main", *args], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, env={**os.environ, "COLUMNS": "200"})
-    deadline = time.time() + 60
-    while time.time() < deadline and not list(out.glob("*/*/run.json")):
-        time.sleep(0.05)
-    time.sleep(1.5)  # some trials of the first cell
+    assert wait_until(lambda: list(out.glob("*/*/run.json")) or proc.poll() is not None)
+    start = cpu_seconds(proc.pid)
+    assert wait_until(lambda: cpu_seconds(proc.pid) > start + 1.5 or proc.poll() is not None)  # some trials done
     t0 = time.time()
     os.kill(proc.pid, signal.SIGINT)
     stdout, stderr = proc.communicate(timeout=120)
@@ -63,7 +63,7 @@ def test_ctrl_c_says_interrupted_first_judges_nothing_and_exits_promptly(tmp_pat
     bar = next(ln for ln in lines if re.search(r"\d+/\d+ trials", ln))
     assert "(interrupted)" in bar  # the progress bar stays where it stopped, not filled up
     done, total = (int(x) for x in re.search(r"(\d+)/(\d+)", bar).groups())
-    assert 0 < done < total
+    assert 0 < done < total, bar
     first = next(i for i, ln in enumerate(lines) if ln.startswith("interrupted"))
     assert lines[first].startswith("interrupted after ") and "the numbers below are partial and no claim is judged" \
         in lines[first]

@@ -22,6 +22,7 @@ import pytest
 
 optuna = pytest.importorskip("optuna")
 
+from conftest import cpu_seconds, wait_until  # noqa: E402
 from test_tune import write  # noqa: E402
 
 from animat import rundir  # noqa: E402
@@ -281,11 +282,13 @@ def test_budgets_past_their_bounds_are_located_errors_before_anything_runs(tmp_p
 
 
 def kill_and_resume(tmp: Path, path: Path, delay: float) -> str:
-    """Start a tune, SIGKILL it after ``delay`` s, then --resume until it completes; what happened."""
+    """Start a tune, SIGKILL it after ``delay`` CPU s, then --resume until it completes; what happened."""
     out = tmp / "out"
     proc = subprocess.Popen([sys.executable, "-m", "animat.cli.main", "tune", str(path), "--out", str(out), "-q"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(delay)
+    # the delay is the child's own CPU time, from its first file on: wall time on a loaded machine says nothing
+    assert wait_until(lambda: out.exists() or proc.poll() is not None)
+    assert wait_until(lambda: cpu_seconds(proc.pid) >= delay or proc.poll() is not None)
     proc.send_signal(signal.SIGKILL)
     _, err = proc.communicate(timeout=60)
     assert "Traceback" not in err
