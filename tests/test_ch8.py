@@ -123,3 +123,21 @@ def test_full_wayfinding(tmp_path, name):
         cells = {c["params"]["agent.modules.frames.choose"]: c["metrics"] for c in summary["cells"]}
         err = {k: v["location_error"]["values"] for k, v in cells.items()}
         assert _paired_upper(err["smallest_beta"], err["random"]) < 0.0
+
+
+def test_at_range_goals_beyond_sight_are_located_by_long_chains_and_error_grows_with_the_chain(tmp_path):
+    """ch8_landmark_frames_range.yaml whole (5 runs × 200 queries, about 12 CPU-s): its expect: holds, and
+    the recorded queries' error grows with the chain (no plateau)."""
+    from animat.rundir import load_npz
+
+    run_dir, outcome = _run(SCENARIOS / "ch8_landmark_frames_range.yaml", tmp_path, [], workers=1)
+    assert outcome.status == "complete"
+    summary = json.loads((run_dir / "summary.json").read_text())
+    assert summary["expect"] and all(e["pass"] for e in summary["expect"]), summary["expect"]
+    probes = load_npz(run_dir / "probes.npz")
+    located = probes["frames.located/value"].astype(bool).ravel()
+    chain = probes["frames.chain/value"].ravel()[located]
+    error = probes["score.error/value"].ravel()[located]
+    assert np.median(chain) >= 3 and (chain == 1).mean() < 0.25  # most estimates chain several β-units
+    medians = [np.median(error[(chain >= lo) & (chain <= hi)]) for lo, hi in [(1, 1), (2, 3), (4, 5), (6, 7), (8, 99)]]
+    assert medians == sorted(medians), medians

@@ -53,7 +53,13 @@ one reading's error in each stored coordinate). A target reached by several
 - ``random``: one of them, uniformly (the row's own stream);
 - ``weighted``: their average weighted by 1/ε² (ε combined as (Σ 1/ε²)^−½).
 
-The search stops when the goal is known, or after ``max_chain`` levels.
+The search stops when the goal is known, or after ``max_chain`` levels. That is
+``spread: levels`` (breadth-first: the shortest chain wins). ``spread: best_first``
+(ours) fixes one target per round instead, the one whose best estimate has the
+smallest ε (Dijkstra on ε), so a longer chain of well-shaped frames can win over a
+short one that amplifies noise; ``chain`` is then the depth of the chain used, at
+most ``max_chain``. On a 30 m layout at 5 % noise it was more accurate only with
+``weighted`` and located fewer goals (``scenarios/ch8_landmark_frames_range.yaml``).
 
 Outputs for an arbiter: ``goal`` (the estimate [ahead, left], m), ``bearing`` and
 ``distance``, ``located`` (it has an estimate), ``confidence`` = 1/(1 + error_scale·ε) (0 when
@@ -89,7 +95,11 @@ class LandmarkFramesParams(Params):
     choose: Literal["smallest_beta", "random", "weighted"] = Field(
         "smallest_beta", description="how estimates of one target at one chain length are combined")
     goal: int = Field(0, ge=0, description="the place the outputs locate")
-    max_chain: int = Field(32, ge=1, description="most levels of spreading activation")
+    max_chain: int = Field(32, ge=1, description="most levels of spreading activation (the longest chain)")
+    spread: Literal["levels", "best_first"] = Field(
+        "levels", description="levels: breadth-first, every target at the shortest chain length (in β-units) "
+        "that reaches it; best_first: one target at a time, the one with the smallest predicted error ε "
+        "(Dijkstra on ε), so a longer chain of well-shaped frames wins over a short one that amplifies noise")
     locate_while_learning: bool = Field(True, description="search for the goal on learning ticks too (false: a "
                                         "tour whose outputs nothing reads skips the search; outputs: not located)")
     error_scale: float = Field(1.0, gt=0.0, description="metres of error per unit of ε (about one reading's sd: "
@@ -315,8 +325,14 @@ class LandmarkFrames(Module):
             return where[target].copy(), 1.0, 0
         alive = self.unit_alive[b]
         frame, tgt, beta = self.unit_frame[b], self.unit_target[b], self.unit_beta[b]
-        for level in range(1, p.max_chain + 1):
+        depth = np.full(N, -1, np.int64)
+        depth[nodes] = 0
+        best_first = p.spread == "best_first"
+        rounds = N if best_first else p.max_chain
+        for level in range(1, rounds + 1):
             ready = alive & known[frame].all(axis=1) & ~known[np.maximum(tgt, 0)]
+            if best_first:
+                ready &= depth[frame].max(axis=1) < p.max_chain
             us = np.flatnonzero(ready)
             if not len(us):
                 break
@@ -332,15 +348,16 @@ class LandmarkFrames(Module):
             firsts = np.flatnonzero(step)
             group = np.cumsum(step) - 1
             uniq = targets[firsts]
+            below = depth[frame[us]].max(axis=1)  # each unit's deepest frame landmark
             if p.choose == "weighted":
                 w = 1.0 / e2
                 wsum = np.bincount(group, weights=w)
-                where[uniq, 0] = np.bincount(group, weights=w * est[:, 0]) / wsum
-                where[uniq, 1] = np.bincount(group, weights=w * est[:, 1]) / wsum
-                err[uniq] = np.sqrt(1.0 / wsum)
-                if trace is not None:
-                    for g, node in enumerate(uniq.tolist()):
-                        trace[node] = us[group == g].tolist()
+                cand = np.stack([np.bincount(group, weights=w * est[:, 0]) / wsum,
+                                 np.bincount(group, weights=w * est[:, 1]) / wsum], axis=1)
+                cerr = np.sqrt(1.0 / wsum)
+                cdepth = np.zeros(len(uniq), np.int64)
+                np.maximum.at(cdepth, group, below + 1)
+                used = [us[group == g].tolist() for g in range(len(uniq))] if trace is not None else None
             else:
                 if p.choose == "smallest_beta":
                     norm = np.einsum("uk,uk->u", bu, bu)
@@ -350,12 +367,19 @@ class LandmarkFrames(Module):
                     sizes = np.diff(np.append(firsts, len(targets)))
                     draw = self.rng.generator(b).random(len(uniq))
                     pick = firsts + np.minimum((draw * sizes).astype(np.int64), sizes - 1)
-                where[uniq], err[uniq] = est[pick], np.sqrt(e2[pick])
-                if trace is not None:
-                    trace.update(zip(uniq.tolist(), ([u] for u in us[pick].tolist())))
-            known[uniq] = True
+                cand, cerr, cdepth = est[pick], np.sqrt(e2[pick]), below[pick] + 1
+                used = [[u] for u in us[pick].tolist()] if trace is not None else None
+            # levels: every target reached at this chain length is fixed; best_first: only the one with the
+            # smallest predicted error (Dijkstra on ε), so a long well-shaped chain beats a short amplifying one
+            fix = np.arange(len(uniq)) if not best_first else np.array([int(np.argmin(cerr))])
+            done = uniq[fix]
+            where[done], err[done] = cand[fix], cerr[fix]
+            depth[done] = level if not best_first else cdepth[fix]
+            if trace is not None:
+                trace.update(zip(done.tolist(), (used[i] for i in fix.tolist())))
+            known[done] = True
             if known[target]:
-                return where[target].copy(), float(err[target]), level
+                return where[target].copy(), float(err[target]), int(depth[target])
         return np.full(2, np.nan), math.inf, -1
 
     def known_in_view(self, b: int, ids: np.ndarray, xy: np.ndarray) -> np.ndarray:

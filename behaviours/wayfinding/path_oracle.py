@@ -29,6 +29,8 @@ from .sensors import ARENA
 
 class PathOracleParams(Params):
     goal: int = Field(0, ge=0, description="which goal place (index in world.goals)")
+    fail_ratio: float = Field(4.0, gt=1.0, description="ratio_all: the least path ratio a test that never "
+                              "reaches the goal scores (a failure counts as a path at least this long)")
     arc: int = Field(24, ge=8, le=256, description="sides of the polygon that stands for each rounded corner "
                      "(the path is at most 1/cos(π/arc) longer than the exact one on arcs)")
 
@@ -59,6 +61,9 @@ class PathOracle(Module):
                         "NaN: none, or the leg has not begun", finite=False),
         "ratio": Out((), doc="leg distance / shortest (the path ratio at the trial's end); NaN without a path "
                      "or, with reached connected, before the goal is reached", finite=False),
+        "ratio_all": Out((), doc="the path ratio of every test, failures scored: ratio once the goal is reached, "
+                         "else max(distance / shortest, fail_ratio); NaN before the leg begins or without a path",
+                         finite=False),
         "distance": Out((), doc="metres driven since the leg began"),
         "time": Out((), doc="seconds since the leg began; NaN, with reached connected, before the goal is "
                     "reached (so at the trial's end: the time to the goal of a successful trial)", finite=False),
@@ -121,6 +126,8 @@ class PathOracle(Module):
         got = self.begun if reached is None else self.begun & reached.astype(bool)
         with np.errstate(invalid="ignore", divide="ignore"):
             ratio = dist / self.length
+        scored = np.where(got, ratio, np.maximum(ratio, self.params.fail_ratio))
+        scored = np.where(self.begun & np.isfinite(self.length), scored, np.nan)
         time = self.ticks * self.view.dt
         if reached is not None:
             ratio = np.where(got, ratio, np.nan)
@@ -130,6 +137,7 @@ class PathOracle(Module):
         success = np.where(self.begun, got.astype(float), np.nan) if reached is not None else np.zeros_like(dist)
         np.copyto(out["shortest"], self.length, where=active)
         np.copyto(out["ratio"], ratio, where=active)
+        np.copyto(out["ratio_all"], scored, where=active)
         np.copyto(out["distance"], dist, where=active)
         np.copyto(out["time"], time, where=active)
         np.copyto(out["collisions_per_m"], cpm, where=active)

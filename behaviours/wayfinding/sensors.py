@@ -54,14 +54,19 @@ class LandmarkSensorParams(Params):
                                "with another identity")
     report: Literal["id", "kind"] = Field("id", description="id: each landmark's own identity; kind: what it "
                                           "looks like (look-alikes share it)")
+    order: Literal["measured", "true"] = Field("measured", description="measured: the slots are sorted by the "
+                                               "noisy distance the sensor reports; true: by the true distance "
+                                               "(an order that carries no noise)")
 
 
 @module("landmark_sensor")
 class LandmarkSensor(Module):
     """The landmarks in view: identity and egocentric position [d cos θ, d sin θ] with noise (module docstring).
 
-    Slots are filled nearest first by the true distance (the order carries no noise: a model that reads
-    it learns which landmark is nearest exactly); an empty slot has id −1, seen false and position 0."""
+    The ``slots`` nearest landmarks in view (by the true distance) are reported, sorted by the distance
+    measured (``order: measured``; with ``order: true`` by the true one, an order that carries no noise, so
+    a model that reads it would learn which landmark is nearest exactly); an empty slot has id −1, seen
+    false and position 0."""
 
     Params = LandmarkSensorParams
     outputs: ClassVar = {
@@ -127,6 +132,10 @@ class LandmarkSensor(Module):
                     ident = int(others[min(int(wrong[b, n, 1] * len(others)), len(others) - 1)])
                 ids[b, n] = ident
                 n += 1
+            if p.order == "measured" and eps is not None and n > 1:
+                by = np.argsort(np.hypot(xy[b, :n, 0], xy[b, :n, 1]), kind="stable")
+                xy[b, :n] = xy[b, by]
+                ids[b, :n] = ids[b, by]
         np.copyto(out["xy"], xy, where=active[:, None, None])
         np.copyto(out["ids"], ids, where=active[:, None])
         np.copyto(out["seen"], ids >= 0, where=active[:, None])
