@@ -124,6 +124,20 @@ def test_chaining_over_three_links_locates_a_goal_whose_frame_is_out_of_sight():
     assert not far["located"][0]
 
 
+@pytest.mark.parametrize("max_chain, located", [(3, True), (2, False)])
+def test_best_first_spreading_finds_the_same_exact_chain_within_max_chain(max_chain, located):
+    mod = frames(per_target=3, spread="best_first", max_chain=max_chain)
+    goal = (1.5, 0.8)
+    tick(mod, {i: ZIGZAG[i] for i in (0, 1, 2)}, (*goal, 0.0), place=0)
+    for i in range(4):
+        tick(mod, {j: ZIGZAG[j] for j in range(i, i + 4)}, (2.0 * i + 3.0, -3.0, 1.5))
+    pose = (9.0, -6.0, 2.0)
+    out = tick(mod, {j: ZIGZAG[j] for j in (2, 3, 4)}, pose, learn=False)
+    assert bool(out["located"][0]) is located  # the only chain to the goal has three links
+    if located:
+        assert out["chain"][0] == 3 and np.abs(out["goal"][0] - truth(goal, pose)).max() < 1e-9
+
+
 def test_noise_costs_accuracy_and_the_choice_rules_differ():
     rng = np.random.default_rng(1)
     pts = {i: (float(rng.uniform(0, 12)), float(rng.uniform(0, 12))) for i in range(8)}

@@ -83,6 +83,7 @@ def test_a_leg_starts_when_its_input_rises_and_ends_on_the_goal_it_began_in():
     assert out["success"][0] == 1.0
     assert out["distance"][0] == pytest.approx(1.0, abs=0.05 + 1e-9)  # a tick's travel past the edge at most
     assert out["ratio"][0] == pytest.approx(out["distance"][0] / out["shortest"][0])
+    assert out["ratio_all"][0] == out["ratio"][0]  # a success scores its own ratio
     assert out["time"][0] == pytest.approx(sim.steps[0] * 0.1 - 3.0, abs=0.11)
     assert out["collisions_per_m"][0] == 0.0
 
@@ -95,6 +96,8 @@ def test_a_leg_that_misses_the_goal_has_no_ratio_and_no_time():
     assert out["success"][0] == 0.0
     assert np.isnan(out["ratio"][0]) and np.isnan(out["time"][0])
     assert out["collisions_per_m"][0] > 0.0  # it drove into the wall
+    # ratio_all scores the failure: at least fail_ratio (4), more if it drove farther
+    assert out["ratio_all"][0] == max(out["distance"][0] / out["shortest"][0], 4.0)
 
 
 def test_a_trial_that_ends_before_its_leg_begins_tested_nothing():

@@ -60,6 +60,18 @@ def test_noise_scales_with_distance_and_misidentification_swaps_identities():
     assert share == pytest.approx(0.5, abs=0.08) and set(wrong["ids"][:, 1].tolist()) <= {0, 1, 2, 3}
 
 
+@pytest.mark.parametrize("order", ["measured", "true"])
+def test_slots_are_ordered_by_the_measured_distance_unless_asked_for_the_true_order(order):
+    out = standalone(MODULES["landmark_sensor"], {"range": 6.0, "slots": 2, "noise_distance": 0.4, "order": order},
+                     world=ROOM, batch=400).step({}, step_context(400))
+    d = np.hypot(out["xy"][..., 0], out["xy"][..., 1])  # landmark 2 at 1 m, landmark 0 at 3 m
+    swapped = d[:, 0] > d[:, 1]
+    if order == "measured":  # the nearer reading first: sometimes landmark 0 (its noise is 3× as large)
+        assert not swapped.any() and 5 <= (out["ids"][:, 0] == 0).sum() <= 60
+    else:  # the true order carries no noise: 2 first always, even where it reads farther
+        assert (out["ids"][:, 0] == 2).all() and 5 <= swapped.sum() <= 60
+
+
 def test_path_integrator_dead_reckons_the_commanded_motion_and_resets_at_home():
     pi = standalone(MODULES["path_integrator"], {"home": 0}, {"command": (2,), "place": ()}, world=ROOM)
     ctx = step_context()
