@@ -31,7 +31,7 @@ def _flat(x: Any, prefix: str = "") -> dict[str, Any]:
 def _resolved(d: Path) -> dict[str, Any]:
     try:
         data = yaml.safe_load((Path(d) / "scenario.yaml").read_text(encoding="utf-8"))
-    except (OSError, yaml.YAMLError):
+    except (OSError, ValueError, yaml.YAMLError):  # unreadable or not UTF-8: no label from it
         return {}
     return _flat(data) if isinstance(data, dict) else {}
 

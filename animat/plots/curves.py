@@ -174,6 +174,10 @@ def read_metrics_csv(run_dir: Path) -> dict[str, np.ndarray]:
     if not rows:
         raise ValueError(f"{run_dir}/metrics.csv is empty")
     head, body = rows[0], rows[1:]
+    for i, r in enumerate(body, start=2):
+        if len(r) != len(head):
+            raise ValueError(f"{run_dir}/metrics.csv: line {i} has {len(r)} fields, the header {len(head)}: "
+                             "the file is damaged")
     out = {}
     for j, name in enumerate(head):
         col = [r[j] for r in body]
