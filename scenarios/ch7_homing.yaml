@@ -67,6 +67,10 @@ expect:
   # robot did not make; excursions without one end within 0.1 m); the mean error is 0.79, 1.84, 5.02 m
   # (0.97, 2.00, 4.91) at a drift of 0, 0.01, 0.03 rad/m, and turn noise of 0.2 per radian doubles it at
   # no drift (1.68 m; 1.70).
+  # Design seed: 1993 (and 7). Checked on unseen seeds 101, 202, 303 (median error m / within 0.5 m / mean error m
+  # at drift 0, 0.01, 0.03 / noise ratio / success at 0.03): 101: 0.39 / 0.58 / 0.66, 1.81, 5.11 / 2.66 / 0.00;
+  # 202: 0.48 / 0.58 / 0.78, 1.90, 5.14 / 2.15 / 0.00; 303: 0.38 / 0.61 / 0.57, 1.81, 4.91 / 2.76 / 0.01;
+  # every expect holds.
   - {metric: median_homing_error, rule: "mean <= 0.75",
      where: {agent.modules.pi.drift: 0.0, agent.modules.pi.noise_turn: 0.0},
      thesis: "path integration brings an invertebrate home (thesis ch. 1); ours: to within half a metre"}

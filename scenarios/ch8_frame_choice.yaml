@@ -61,6 +61,8 @@ expect:
   # measured on seed 1993 (10 runs × 200 viewpoints, located 0.86 under every rule): mean error 0.89 m
   # (smallest β), 1.20 m (random), 0.82 m (weighted); smallest β − random: −0.31 m, 95 % interval
   # [−0.44, −0.19], lower in 10 of 10 runs; weighted − smallest β: −0.07 m, [−0.14, −0.004], 8 of 10.
+  # Design seed: 1993 (and 7). Checked on unseen seeds 101, 202, 303: mean error smallest β / random 0.95 / 1.17,
+  # 0.99 / 1.21, 0.73 / 0.95 m (ratio 0.81, 0.82, 0.76; lower in 10, 9, 10 of 10 runs); every expect holds.
   - {metric: location_error, rule: "ratio < 1", where: {agent.modules.frames.choose: smallest_beta},
      versus: {agent.modules.frames.choose: random},
      thesis: "the estimate with the smaller β-vector is the better one (Prescott & Mayhew 1993)"}

@@ -69,6 +69,9 @@ expect:
   # measured on seed 1993 (10 runs × 200 viewpoints): noise 0: largest error 1.2e-13 m over chains of
   # 1–12 β-units; mean error 0, 0.18, 0.89, 2.08 m at 0, 1, 5, 10 %; at 5 %: median 0.53 m (the layouts'
   # mean nearest-landmark spacing is 2.18 m), located 0.86 — below the 0.95 the issue asked for.
+  # Design seed: 1993 (and 7). Checked on unseen seeds 101, 202, 303: largest error without noise 9.7e-14,
+  # 1.7e-13, 7.9e-14 m; mean error 0, 0.17, 0.95, 2.18 / 0, 0.18, 0.99, 2.18 / 0, 0.15, 0.73, 2.06 m; at 5 %:
+  # median 0.60, 0.63, 0.48 m, located 0.88, 0.91, 0.82; every expect holds.
   - {metric: max_error, rule: "max < 1e-6", where: {agent.modules.eyes.noise_distance: 0.0},
      thesis: "β = [X_A X_B X_C]⁻¹ X_T is exact from any viewpoint (Prescott & Mayhew 1993): every chain length"}
   - {metric: location_error, rule: "mean increasing", along: agent.modules.eyes.noise_distance,
