@@ -126,8 +126,8 @@ def test_full_wayfinding(tmp_path, name):
 
 
 def test_at_range_goals_beyond_sight_are_located_by_long_chains_and_error_grows_with_the_chain(tmp_path):
-    """ch8_landmark_frames_range.yaml whole (5 runs × 200 queries, about 12 CPU-s): its expect: holds, and
-    the recorded queries' error grows with the chain (no plateau)."""
+    """ch8_landmark_frames_range.yaml whole (2 cells × 5 runs × 200 queries, about 25 CPU-s): its expect:
+    holds, and in each cell the recorded queries' error grows with the chain (no plateau)."""
     from animat.rundir import load_npz
 
     run_dir, outcome = _run(SCENARIOS / "ch8_landmark_frames_range.yaml", tmp_path, [], workers=1)
@@ -135,9 +135,11 @@ def test_at_range_goals_beyond_sight_are_located_by_long_chains_and_error_grows_
     summary = json.loads((run_dir / "summary.json").read_text())
     assert summary["expect"] and all(e["pass"] for e in summary["expect"]), summary["expect"]
     probes = load_npz(run_dir / "probes.npz")
-    located = probes["frames.located/value"].astype(bool).ravel()
-    chain = probes["frames.chain/value"].ravel()[located]
-    error = probes["score.error/value"].ravel()[located]
-    assert np.median(chain) >= 3 and (chain == 1).mean() < 0.25  # most estimates chain several β-units
-    medians = [np.median(error[(chain >= lo) & (chain <= hi)]) for lo, hi in [(1, 1), (2, 3), (4, 5), (6, 7), (8, 99)]]
-    assert medians == sorted(medians), medians
+    for cell in ("cell0", "cell1"):  # levels, best_first
+        located = probes[f"{cell}/frames.located/value"].astype(bool).ravel()
+        chain = probes[f"{cell}/frames.chain/value"].ravel()[located]
+        error = probes[f"{cell}/score.error/value"].ravel()[located]
+        assert np.median(chain) >= 3 and (chain == 1).mean() < 0.25  # most estimates chain several β-units
+        bands = [(1, 1), (2, 3), (4, 5), (6, 7), (8, 12), (13, 99)]
+        medians = [np.median(error[(chain >= lo) & (chain <= hi)]) for lo, hi in bands]
+        assert medians == sorted(medians), (cell, medians)

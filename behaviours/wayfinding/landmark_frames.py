@@ -58,8 +58,9 @@ The search stops when the goal is known, or after ``max_chain`` levels. That is
 (ours) fixes one target per round instead, the one whose best estimate has the
 smallest ε (Dijkstra on ε), so a longer chain of well-shaped frames can win over a
 short one that amplifies noise; ``chain`` is then the depth of the chain used, at
-most ``max_chain``. On a 30 m layout at 5 % noise it was more accurate only with
-``weighted`` and located fewer goals (``scenarios/ch8_landmark_frames_range.yaml``).
+most ``max_chain``. On a 30 m layout at 5 % noise (``scenarios/ch8_landmark_frames_range.yaml``,
+4 seed sets) it located as many goals as ``levels`` with ``smallest_beta``, over chains about
+twice as long, at a median error 4–11 % smaller; with ``weighted`` it located fewer.
 
 Outputs for an arbiter: ``goal`` (the estimate [ahead, left], m), ``bearing`` and
 ``distance``, ``located`` (it has an estimate), ``confidence`` = 1/(1 + error_scale·ε) (0 when

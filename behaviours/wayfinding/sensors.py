@@ -54,8 +54,8 @@ class LandmarkSensorParams(Params):
                                "with another identity")
     report: Literal["id", "kind"] = Field("id", description="id: each landmark's own identity; kind: what it "
                                           "looks like (look-alikes share it)")
-    order: Literal["measured", "true"] = Field("measured", description="measured: the slots are sorted by the "
-                                               "noisy distance the sensor reports; true: by the true distance "
+    order: Literal["measured", "truth"] = Field("measured", description="measured: the slots are sorted by the "
+                                               "noisy distance the sensor reports; truth: by the true distance "
                                                "(an order that carries no noise)")
 
 
@@ -64,7 +64,7 @@ class LandmarkSensor(Module):
     """The landmarks in view: identity and egocentric position [d cos θ, d sin θ] with noise (module docstring).
 
     The ``slots`` nearest landmarks in view (by the true distance) are reported, sorted by the distance
-    measured (``order: measured``; with ``order: true`` by the true one, an order that carries no noise, so
+    measured (``order: measured``; with ``order: truth`` by the true one, an order that carries no noise, so
     a model that reads it would learn which landmark is nearest exactly); an empty slot has id −1, seen
     false and position 0."""
 

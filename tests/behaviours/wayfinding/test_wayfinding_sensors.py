@@ -60,7 +60,7 @@ def test_noise_scales_with_distance_and_misidentification_swaps_identities():
     assert share == pytest.approx(0.5, abs=0.08) and set(wrong["ids"][:, 1].tolist()) <= {0, 1, 2, 3}
 
 
-@pytest.mark.parametrize("order", ["measured", "true"])
+@pytest.mark.parametrize("order", ["measured", "truth"])
 def test_slots_are_ordered_by_the_measured_distance_unless_asked_for_the_true_order(order):
     out = standalone(MODULES["landmark_sensor"], {"range": 6.0, "slots": 2, "noise_distance": 0.4, "order": order},
                      world=ROOM, batch=400).step({}, step_context(400))
