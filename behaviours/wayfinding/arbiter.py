@@ -12,6 +12,15 @@ The rule is a param (ours, documented here; the thesis names the arbiter, not it
   lower index (so list the models from the most to the least trusted). ``winner`` is its index.
 - ``rule: weighted``: the confidence-weighted mean of the located proposals' vectors,
   Σ c_i g_i / Σ c_i; ``winner`` is the index of the largest weight.
+- ``rule: consensus`` (ours): cross-schema consistency, so that one schema whose cue has failed cannot
+  out-bid the others by its own confidence. Proposals i and j *agree* when their bearings differ by at
+  most ``agree_angle`` or both vectors are shorter than ``near`` (m); the bearing, not the point, because
+  a route proposes its next place, not the goal. Each located proposal's support is
+  s_i = Σ_j c_j [i agrees with j] (itself included), and the proposal of the largest support drives (ties to
+  the larger own confidence, then to the lower index). A schema that is wrong and confident (a home
+  vector after passive transport) is outvoted when the other two agree; with one proposal, or none
+  agreeing, it is ``max``. It assumes the schemata fail independently: two that share a cue (frames and
+  routes both read landmarks) can outvote a third that is right.
 
 A proposal whose confidence is below ``threshold`` counts as not located. With no proposal left the
 arbiter reports ``located`` false, ``winner`` 0 and a zero vector: the behaviour below it (local
@@ -31,8 +40,13 @@ SLOTS = 4  # way-finders an arbiter takes
 
 
 class WayfindingArbiterParams(Params):
-    rule: Literal["max", "weighted"] = Field("max", description="max: the most confident located model "
-                                             "drives; weighted: the confidence-weighted mean of their vectors")
+    rule: Literal["max", "weighted", "consensus"] = Field(
+        "max", description="max: the most confident located model drives; weighted: the confidence-weighted "
+        "mean of their vectors; consensus: the model the others' confidence agrees with most (module docstring)")
+    agree_angle: float = Field(45.0, gt=0.0, le=180.0, description="consensus: two proposals agree when their "
+                               "bearings differ by at most this (degrees)")
+    near: float = Field(0.5, ge=0.0, description="consensus: two proposals both shorter than this (m) agree "
+                        "whatever their bearings (at the goal, bearings say nothing)")
     threshold: float = Field(0.0, ge=0.0, le=1.0, description="a proposal less confident than this is ignored")
 
 
@@ -88,10 +102,13 @@ class WayfindingArbiter(Module):
                 c[:, k] *= loc
         c[c < p.threshold] = 0.0
         c[c <= 0.0] = 0.0  # a located model of confidence 0 carries no weight
-        best = np.argmax(c, axis=1)  # the first of equal confidences: the lower index
+        if p.rule == "consensus":
+            best = self._consensus(c, g)
+        else:
+            best = np.argmax(c, axis=1)  # the first of equal confidences: the lower index
         top = c[np.arange(len(c)), best]
         located = top > 0.0
-        if p.rule == "max":
+        if p.rule != "weighted":
             goal = g[np.arange(len(g)), best]
         else:
             total = c.sum(axis=1)
@@ -106,3 +123,16 @@ class WayfindingArbiter(Module):
         np.copyto(out["confidence"], np.where(located, top, 0.0), where=active)
         np.copyto(out["winner"], winner, where=active)
         return out
+
+    def _consensus(self, c: np.ndarray, g: np.ndarray) -> np.ndarray:
+        """Per row, the index of the located proposal of the largest support Σ_j c_j [agree(i, j)]."""
+        p = self.params
+        bearing = np.arctan2(g[..., 1], g[..., 0])
+        diff = np.abs(np.angle(np.exp(1j * (bearing[:, :, None] - bearing[:, None, :]))))
+        short = np.hypot(g[..., 0], g[..., 1]) < p.near
+        agree = (diff <= np.radians(p.agree_angle)) | (short[:, :, None] & short[:, None, :])
+        support = np.einsum("bij,bj->bi", agree, c)
+        support = np.where(c > 0.0, support, -1.0)
+        # the largest support, then the larger own confidence, then (argmax) the lower index
+        tied = support >= support.max(axis=1, keepdims=True)
+        return np.argmax(np.where(tied, c, -1.0), axis=1)

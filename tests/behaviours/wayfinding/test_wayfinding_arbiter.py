@@ -48,6 +48,33 @@ def test_weighted_is_the_confidence_weighted_mean_of_located_vectors():
     np.testing.assert_array_equal(arb.out["winner"], [2, 1, 0, 1])
 
 
+def test_consensus_outvotes_a_confident_model_the_others_disagree_with():
+    shapes = {f"{k}_{i}": (2,) if k == "goal" else () for i in (1, 2, 3) for k in ("goal", "located", "confidence")}
+    north, north_east, east, south = [0.0, 3.0], [2.0, 2.5], [3.0, 0.0], [0.0, -0.2]
+    # rows: 0 homing (3) confident and alone pointing east; 1 all three agree; 2 homing alone located;
+    # 3 all within `near` of the goal, bearings apart; 4 none located
+    x = {"goal_1": np.array([north, north, north, [0.2, 0.1], north]),
+         "goal_2": np.array([north_east, north_east, north_east, [-0.1, 0.3], north_east]),
+         "goal_3": np.array([east, [1.0, 3.0], east, south, east]),
+         "located_1": np.array([True, True, False, True, False]),
+         "located_2": np.array([True, True, False, True, False]),
+         "located_3": np.array([True, True, True, True, False]),
+         "confidence_1": np.full(5, 0.6), "confidence_2": np.full(5, 0.5), "confidence_3": np.full(5, 0.9)}
+    arb = standalone(MODULES["wayfinding_arbiter"], {"rule": "consensus"}, shapes, batch=5)
+    arb.step(x, step_context(5))
+    # row 0: frames' support 0.6 + 0.5 (north and north-east agree within 45°) beats homing's 0.9 alone
+    np.testing.assert_array_equal(arb.out["winner"], [1, 3, 3, 3, 0])
+    np.testing.assert_allclose(arb.out["goal"][0], north)
+    np.testing.assert_array_equal(arb.out["located"], [True, True, True, True, False])
+    np.testing.assert_allclose(arb.out["confidence"], [0.6, 0.9, 0.9, 0.9, 0.0])
+    most = standalone(MODULES["wayfinding_arbiter"], {"rule": "max"}, shapes, batch=5)
+    most.step(x, step_context(5))
+    np.testing.assert_array_equal(most.out["winner"], [3, 3, 3, 3, 0])  # max follows homing in row 0
+    narrow = standalone(MODULES["wayfinding_arbiter"], {"rule": "consensus", "agree_angle": 30.0}, shapes, batch=5)
+    narrow.step(x, step_context(5))
+    assert narrow.out["winner"][0] == 3  # north and north-east are 38.7° apart: no agreement, max decides
+
+
 def test_a_threshold_ignores_unsure_models():
     shapes = {k: v for k, v in SHAPES.items() if k != "goal_3"}
     arb = standalone(MODULES["wayfinding_arbiter"], {"threshold": 0.45}, shapes, batch=4)
