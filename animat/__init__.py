@@ -1,7 +1,8 @@
 """animat: modular adaptive agents described in YAML (Prescott 1993, as scenario files).
 
-    from animat import load_scenario
-    scenario = load_scenario("scenarios/ch2_random_walk_repeated.yaml")
+    import animat
+    run = animat.run("scenarios/ch2_random_walk_repeated.yaml", runs=10)   # docs/python.md
+    run.metrics                                                              # a pandas DataFrame
 
 Names are imported lazily so that ``animat --help`` does not pay for numpy.
 """
@@ -18,6 +19,7 @@ _EXPORTS = {
     "load_scenario_text": "animat.dsl", "In": "animat.module", "Module": "animat.module",
     "Out": "animat.module", "Params": "animat.module", "module": "animat.module", "world": "animat.module",
     "Simulation": "animat.scheduler", "check_module": "animat.checks",
+    "run": "animat.api", "load_run": "animat.api", "Run": "animat.api",
 }
 __all__ = [*_EXPORTS, "__version__"]
 
