@@ -1,15 +1,18 @@
 name: ch8-wayfinding-navigation
 about: >-
-  The whole animat (thesis ch. 1 and 8; docs/whole-animat.md): learned local
-  navigation (ch. 6) under three way-finders — landmark frames (ch. 8), a
-  topological map (ch. 7) and path integration (ch. 1) — joined by a
-  way-finding arbiter. Local navigation trains on one layout; the way-finders
-  explore another, unseen one and stand once on the goal place; then, learning
-  off, each test starts on the goal, drives a 30 s excursion and must find the
-  way home. A sweep over the strategy (the arbiter, each way-finder alone, an
-  oracle given the true goal bearing, the chapter-6 controller alone, a random
-  wander), with 5 % noise on landmark distances and on odometry
-  distance and a heading drift of 0.03 rad/m.
+  The whole animat (thesis ch. 1 and 8; docs/whole-animat.md): local
+  navigation learned by the ch. 6 actor/critic on one layout, then three
+  way-finding schemata, each on its own cue and at its best — landmark frames
+  (ch. 8), routes between places recognised by their landmarks, steered by the
+  next place's view with a snapshot approach (ch. 7; Cartwright & Collett
+  1983), and path integration with a compass and a systematic search (ch. 7;
+  Wehner & Srinivasan 1981) — explore another, unseen layout and stand once
+  on the goal. Then, learning off, 10 homing tests (an excursion from the
+  goal, then home) and 10 way-finding tests (carried to an arbitrary start,
+  odometry unaware) per run. A sweep over the strategy: the arbiter, each
+  schema alone, an oracle given the true goal bearing, the ch. 6 controller
+  alone, a random wander. 5 % noise on landmark distances and on odometry
+  distance, a heading drift of 0.03 rad/m, compass noise 0.05 rad.
 seed: 1994
 runs: 10
 world:
@@ -34,19 +37,23 @@ agent:
     bump: {type: bumper}
     reflex: {type: escape, inputs: {bump: bump.bump, side: bump.side}, cruise: 0.4}
     eyes: {type: landmark_sensor, range: 6.0, slots: 16, noise_distance: 0.05}
-    odo: {type: odometry, drift: 0.03, noise_distance: 0.05}
+    compass: {type: compass, noise: 0.05}        # path integration's natural sense (thesis ch. 7; Wehner 1981)
+    odo: {type: odometry, inputs: {heading: compass.heading}, drift: 0.03, noise_distance: 0.05}
     frames:
       type: landmark_frames
       inputs: {ids: eyes.ids, xy: eyes.xy, place: world.place}
       error_scale: 0.15                  # ours: one reading's sd, 5 % of a typical 3 m: confidence in metres
     routes:
       type: topological_map
-      inputs: {ids: eyes.ids, pose: odo.pose, place: world.place}
+      inputs: {ids: eyes.ids, xy: eyes.xy, pose: odo.pose, place: world.place}
+      steer: view                        # to the next place's view, not along drifting odometry
+      approach: snapshot                 # the last metre by the goal's view (Cartwright & Collett 1983)
     home:
       type: homing
-      inputs: {pose: odo.pose, travelled: world.trial_distance, place: world.place}
+      inputs: {pose: odo.pose, travelled: odo.travelled, place: world.place}
       remember: 0
-      error_per_m: 0.2                   # ours: about what 5 % noise and 0.03 rad/m drift give over 10–15 m
+      error_per_m: 0.05                  # ours: about what 5 % distance noise gives with a compass
+      search: 0.4                        # a systematic search once the vector is spent (Wehner & Srinivasan 1981)
     choose:
       type: wayfinding_arbiter
       inputs: {goal_1: frames.goal, located_1: frames.located, confidence_1: frames.confidence,
@@ -98,9 +105,9 @@ schedule:
     - name: nav
       trials: 40
       commands: {drive: local.command}
-      skip: [eyes, odo, frames, routes, home, choose, oracle, taxis_frames, taxis_routes, taxis_homing,
-             taxis_arbiter, taxis_oracle, by_frames, by_routes, by_homing, by_arbiter, by_oracle, by_wander,
-             clock, score, wand]
+      skip: [eyes, compass, odo, frames, routes, home, choose, taxis_frames, taxis_routes, taxis_homing,
+             taxis_arbiter, by_frames, by_routes, by_homing, by_arbiter, clock, score, wand, oracle,
+             taxis_oracle, by_oracle, by_wander]
     - name: explore
       trials: 4
       max_steps: 600
@@ -116,7 +123,7 @@ schedule:
       world: {layout: {random: {count: 6, size: [0.2, 0.5], clearance: 0.45},
                        landmarks: {count: 16, clearance: 0.3, spacing: 1.5}, seed: 1, per: run},
               start: {pose: [2.0, 2.0, 0.0], clearance: 0.0}}
-    - name: test
+    - name: home                        # homing tests: an excursion from the goal (the clock's 300 ticks), then home
       trials: 10
       max_steps: 1000
       learn: false
@@ -125,61 +132,90 @@ schedule:
                        landmarks: {count: 16, clearance: 0.3, spacing: 1.5}, seed: 1, per: run},
               goals: [{at: [2.0, 2.0], radius: 0.3, ends: true}],
               start: {region: [[1.99, 1.99], [2.01, 2.01]], clearance: 0.0}}
+    - name: wayfind                     # way-finding tests: carried to an arbitrary start, then to the goal
+      trials: 10
+      max_steps: 1000
+      learn: false
+      streams: trial
+      modules: {odo: {carried: true}, clock: {ticks: 0}}   # passive transport: odometry feels nothing
+      world: {layout: {random: {count: 6, size: [0.2, 0.5], clearance: 0.45},
+                       landmarks: {count: 16, clearance: 0.3, spacing: 1.5}, seed: 1, per: run},
+              goals: [{at: [2.0, 2.0], radius: 0.3, ends: true}],
+              start: {clearance: 0.1}}
 sweep:
   agent.commands.drive: [by_arbiter.command, by_frames.command, by_routes.command, by_homing.command,
                          by_oracle.command, local.command, by_wander.command]
 metrics:
-  - {name: success, port: score.success, summary: nanmean, phase: test}
-  - {name: path_ratio, port: score.ratio, summary: nanmean, phase: test}
-  - {name: collisions_per_m, port: score.collisions_per_m, summary: nanmean, phase: test}
-  - {name: time_to_goal, port: score.time, summary: nanmean, phase: test}
-  - {name: shortest, port: score.shortest, summary: nanmean, phase: test}
+  - {name: home_success, port: score.success, summary: nanmean, phase: home}
+  - {name: home_ratio, port: score.ratio, summary: nanmean, phase: home}
+  - {name: home_ratio_all, port: score.ratio_all, summary: nanmean, phase: home}
+  - {name: home_cpm, port: score.collisions_per_m, summary: nanmean, phase: home}
+  - {name: way_success, port: score.success, summary: nanmean, phase: wayfind}
+  - {name: way_ratio, port: score.ratio, summary: nanmean, phase: wayfind}
+  - {name: way_ratio_all, port: score.ratio_all, summary: nanmean, phase: wayfind}
+  - {name: shortest, port: score.shortest, summary: nanmean, phase: wayfind}
   - {name: nav_cpm, port: world.collisions_per_m, summary: mean, phase: nav, last: 10}
-  - {name: frames_units, port: frames.units, summary: last, phase: test}
-  - {name: places, port: routes.places, summary: last, phase: test}
+  - {name: frames_units, port: frames.units, summary: last, phase: home}
+  - {name: places, port: routes.places, summary: last, phase: home}
 expect:
-  # measured on seed 1994 (10 runs × 10 tests, every test a real one): success / path ratio / collisions per m
-  # arbiter 1.00 / 1.148 / 0.206; frames 1.00 / 1.215 / 0.202; routes 0.34 / 2.50 / 0.331; homing 0.01 / —
-  # / 0.463; oracle 1.00 / 1.143 / 0.194; ch. 6 controller alone 0.15 / 2.11 / 0.401; wander 0.09 / 2.83 / 0.595.
-  # Arbiter − frames path ratio, paired by test: −0.067, 95 % interval [−0.126, −0.008] (n = 100).
-  # Seed 7: arbiter 0.969 / 1.162 / 0.262; frames 1.00 / 1.284 / 0.223; routes 0.29; homing 0.04; oracle
-  # 1.00 / 1.211; ch. 6 alone 0.10 (0.378 /m); wander 0.05. Seed 11: arbiter 0.98 / 1.173 / 0.182; frames
-  # 1.00 / 1.252; routes 0.23; homing 0.05; oracle 1.00 / 1.186; ch. 6 alone 0.14 (0.467 /m); wander 0.02.
-  # Every claim below holds on all three seed sets.
-  - {metric: success, rule: "mean >= 0.9", where: {agent.commands.drive: by_arbiter.command},
-     thesis: "the arbiter over three partial models reaches ≥ 90 % of unseen goals (the issue's goal)"}
-  - {metric: path_ratio, rule: "mean <= 1.5", where: {agent.commands.drive: by_arbiter.command},
-     thesis: "on a path at most 1.5 × the shortest collision-free one (the issue's goal)"}
-  - {metric: collisions_per_m, rule: "ratio <= 1", where: {agent.commands.drive: by_arbiter.command},
+  # Design seed: 1994 (10 runs × 10 + 10 tests). Checked on seeds 7, 11, 2024 (not used for design), with
+  # the same runs and tests. Success / mean path ratio where the robot arrived, homing tests | way-finding
+  # tests (after passive transport):
+  #   seed 1994: arbiter 1.00 / 1.139 | 0.98 / 2.52; frames 1.00 / 1.215 | 0.99 / 1.297; routes 1.00 / 1.261 |
+  #              1.00 / 1.975; homing 0.85 / 1.168 | 0.06; oracle 1.00 / 1.143 | 0.99 / 1.210;
+  #              ch. 6 alone 0.15 (0.401 collisions/m, arbiter 0.192); wander 0.09
+  #   seed 7:    arbiter 1.00 / 1.217 | 0.97 / 2.30; frames 1.00 / 1.284 | 1.00 / 1.239; routes 1.00 / 1.323 |
+  #              1.00 / 1.711; homing 0.80 / 1.301 | 0.09; oracle 1.00 / 1.211; ch. 6 alone 0.10 (0.378 /m,
+  #              arbiter 0.235); wander 0.05
+  #   seed 11:   arbiter 1.00 / 1.181 | 1.00 / 2.79; frames 1.00 / 1.252 | 1.00 / 1.232; routes 1.00 / 1.400 |
+  #              1.00 / 1.943; homing 0.81 / 1.235 | 0.10; oracle 1.00 / 1.186; ch. 6 alone 0.14 (0.467 /m,
+  #              arbiter 0.187); wander 0.02
+  #   seed 2024: arbiter 1.00 / 1.159 | 0.97 / 2.70; frames 1.00 / 1.202 | 0.99 / 1.231; routes 0.93 / 1.335 |
+  #              0.91 / 1.888; homing 0.80 / 1.217 | 0.07; oracle 1.00 / 1.161; ch. 6 alone 0.07 (0.406 /m,
+  #              arbiter 0.196); wander 0.07
+  # Every claim below holds on all four seed sets. About 10 CPU-minutes per seed set (5 min on 2 cores).
+  # Arbiter − frames, paired by test, way-finding tests: path ratio with failures scored +1.16 to +1.56
+  # (every 95 % interval above 0): after passive transport the arbiter follows homing's stale vector (issue 27).
+  - {metric: home_success, rule: "mean >= 0.6", where: {agent.commands.drive: by_frames.command},
+     thesis: "landmark frames bring the robot home (ch. 8)"}
+  - {metric: home_success, rule: "mean >= 0.6", where: {agent.commands.drive: by_routes.command},
+     thesis: "routes between recognised places bring it home (ch. 7)"}
+  - {metric: home_success, rule: "mean >= 0.6", where: {agent.commands.drive: by_homing.command},
+     thesis: "path integration with a compass brings it home (ch. 7)"}
+  - {metric: way_success, rule: "mean >= 0.6", where: {agent.commands.drive: by_frames.command},
+     thesis: "landmark frames reach the goal from an arbitrary start (ch. 8)"}
+  - {metric: way_success, rule: "mean >= 0.6", where: {agent.commands.drive: by_routes.command},
+     thesis: "routes reach it from an arbitrary start (ch. 7)"}
+  - {metric: way_success, rule: "mean <= 0.2", where: {agent.commands.drive: by_homing.command},
+     thesis: "path integration cannot after passive transport: its vector is the last trial's (ch. 7)"}
+  - {metric: home_success, rule: "mean >= 0.95", where: {agent.commands.drive: by_arbiter.command},
+     thesis: "the arbiter over the three partial models brings the robot home (ch. 8)"}
+  - {metric: home_ratio, rule: "mean <= 1.3", where: {agent.commands.drive: by_arbiter.command},
+     thesis: "on a path at most 1.3 × the shortest collision-free one"}
+  - {metric: home_cpm, rule: "ratio <= 1", where: {agent.commands.drive: by_arbiter.command},
      versus: {agent.commands.drive: local.command},
      thesis: "no more collisions per metre than the ch. 6 learned controller alone"}
-  - {metric: path_ratio, rule: "ratio <= 1", where: {agent.commands.drive: by_arbiter.command},
-     versus: {agent.commands.drive: by_frames.command},
-     thesis: "a shorter way home than landmark frames alone, its best single model (heterarchy, ch. 8)"}
-  - {metric: success, rule: "ratio >= 2", where: {agent.commands.drive: by_arbiter.command},
-     versus: {agent.commands.drive: by_routes.command},
-     thesis: "more than twice the topological map's successes (ch. 7: routes without a metric layout)"}
-  - {metric: success, rule: "mean <= 0.25", where: {agent.commands.drive: by_homing.command},
-     thesis: "path integration alone fails with 0.03 rad/m of drift (ch. 1: it needs a compass)"}
-  - {metric: success, rule: "mean >= 0.9", where: {agent.commands.drive: by_oracle.command},
+  - {metric: home_success, rule: "mean >= 0.9", where: {agent.commands.drive: by_oracle.command},
      thesis: "the ceiling: the true goal bearing over the same local navigation"}
-  - {metric: success, rule: "mean <= 0.25", where: {agent.commands.drive: by_wander.command},
+  - {metric: home_success, rule: "mean <= 0.25", where: {agent.commands.drive: by_wander.command},
      thesis: "the floor: a random wander rarely finds the goal"}
 record:
-  - {port: world.pose, every: tick, runs: [0], phase: test}
-  - {port: choose.winner, every: tick, runs: [0], phase: test}
-  - {port: choose.goal, every: tick, runs: [0], phase: test}
-  - {port: by_arbiter.winner, every: tick, runs: [0], phase: test}
+  - {port: world.pose, every: tick, runs: [0], phase: home}
+  - {port: choose.winner, every: tick, runs: [0], phase: home}
+  - {port: choose.goal, every: tick, runs: [0], phase: home}
+  - {port: by_arbiter.winner, every: tick, runs: [0], phase: home}
 figures:
   - {kind: trajectories, points: world.pose, colour: choose.winner, labels: [none, frames, routes, homing],
      colour_when: {by_arbiter.winner: 3},
-     landmarks: true, phase: test, at: [0, 1, 2, 3], where: {agent.commands.drive: by_arbiter.command},
+     landmarks: true, phase: home, at: [0, 1, 2, 3], where: {agent.commands.drive: by_arbiter.command},
      file: arbiter-trajectories.png,
-     title: "Run 0, tests 1–4: the way home coloured by the model the arbiter follows"}
-  - {kind: sweep, metric: success, x: agent.commands.drive, file: success.png,
+     title: "Run 0, homing tests 1–4: the way home coloured by the model the arbiter follows"}
+  - {kind: sweep, metric: home_success, x: agent.commands.drive, file: home-success.png,
      title: "Share of homing tests that reach the goal, by strategy"}
-  - {kind: sweep, metric: path_ratio, x: agent.commands.drive,
-     file: path-ratio.png, title: "Path ratio (successful tests), by strategy"}
+  - {kind: sweep, metric: way_success, x: agent.commands.drive, file: way-success.png,
+     title: "Share of way-finding tests (arbitrary starts) that reach the goal, by strategy"}
+  - {kind: sweep, metric: home_ratio_all, x: agent.commands.drive, file: path-ratio.png,
+     title: "Path ratio of every homing test (failures scored 4), by strategy"}
 quick:                            # a smoke run, too short for any claim (the _fast file is the suite's short version)
   runs: 2
   expect: []
@@ -190,4 +226,6 @@ quick:                            # a smoke run, too short for any claim (the _f
   schedule.phases.1.max_steps: 200
   schedule.phases.3.trials: 2
   schedule.phases.3.max_steps: 400
+  schedule.phases.4.trials: 2
+  schedule.phases.4.max_steps: 400
   agent.modules.clock.ticks: 100
