@@ -1,6 +1,6 @@
 """Damaged run and tuning directories (issue 26): whatever is wrong with a file in one — truncated, empty,
 random bytes, another encoding, a JSON value of the wrong type, a file swapped in from another run or
-deleted — ``run --resume``, ``report``, ``compare`` and ``tune --resume`` end in a located error (exit 2)
+deleted — ``run --resume``, ``report``, ``compare``, ``explain --run`` and ``tune --resume`` end in a located error (exit 2)
 or a correct result (exit 0), never a traceback (exit 3, or an exception out of the command).
 
 The default suite draws 60 damages; the slow one 1,000. Each damage is drawn from its own seeded stream,
@@ -114,7 +114,8 @@ def _commands(which: str, d: Path, other: Path, tmp: Path) -> list[list[str]]:
     if which == "tune":
         return [["tune", "--resume", str(d), "-q"], ["report", str(d)]]
     return [["run", "--resume", str(d), "--quiet", "--no-figures", "--workers", "1"], ["report", str(d)],
-            ["compare", str(other), str(d), "-o", str(tmp / "compare.png")]]
+            ["compare", str(other), str(d), "-o", str(tmp / "compare.png")],
+            ["explain", "--run", str(d), "--trial", "2", "-o", str(tmp / "tick.svg")]]
 
 
 def check(case: int, pristine: dict[str, Path], tmp: Path) -> None:
