@@ -60,9 +60,12 @@ class _Progress:
                 TimeRemainingColumn,
             )
 
+            from .summary_text import table_console
+
             self.bar = Progress(TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
                                 TextColumn("trials  {task.fields[steps]:,} ticks"), TimeElapsedColumn(),
-                                TextColumn("ETA"), TimeRemainingColumn(), transient=False)
+                                TextColumn("ETA"), TimeRemainingColumn(), transient=False,
+                                console=table_console())  # piped: the last line whole, not cut at 80
             self.bar.__enter__()
             self.task = self.bar.add_task(self.name, total=self.total, steps=0)
         return self

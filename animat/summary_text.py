@@ -67,3 +67,14 @@ def paired_text(e: dict) -> str:
     if not p:
         return ""
     return f"Δ {num(p['mean'])} {interval_text(p)}"
+
+
+def table_console(stderr: bool = False):
+    """A rich console for tables: the terminal's width at a terminal (or ``COLUMNS`` where it is set);
+    piped, wide enough that no cell is cut (a script or a log reads every value whole)."""
+    import os
+
+    from rich.console import Console
+
+    piped = not Console(stderr=stderr).is_terminal and not os.environ.get("COLUMNS")
+    return Console(stderr=stderr, soft_wrap=True, width=100_000 if piped else None)

@@ -29,11 +29,12 @@ def partial_trials(s: dict) -> int:
 
 def closing_text(outcome, quiet: bool) -> None:
     """Print the end of a run (see the module docstring)."""
-    from rich.console import Console
     from rich.table import Table
 
+    from animat.cli.common import table_console
+
     s = outcome.summary
-    console = Console(stderr=False, soft_wrap=True)
+    console = table_console()
     if outcome.status == "interrupted":
         console.print(f"interrupted after {outcome.elapsed:.1f} s: {partial_trials(s)} trials run; "
                       "the numbers below are partial and no claim is judged")

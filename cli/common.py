@@ -9,6 +9,13 @@ from typing import NoReturn
 import typer
 
 
+def table_console(stderr: bool = False):
+    """The console the commands print tables on (``animat.summary_text.table_console``: piped, no cell cut)."""
+    from animat.summary_text import table_console as make
+
+    return make(stderr)
+
+
 def fail(exc: BaseException) -> NoReturn:
     """Print located problems to stderr and exit 2 (no traceback)."""
     typer.echo(str(exc), err=True)

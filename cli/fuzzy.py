@@ -57,11 +57,12 @@ def _rule_table(rules, title: str, shapes=None):
 @app.command()
 def check(rules: Path = typer.Argument(..., metavar="RULES", help="A rule file (YAML).")) -> None:
     """Validate a rule file and print its variables and rule table."""
-    from rich.console import Console
     from rich.table import Table
 
+    from animat.cli.common import table_console
+
     rb = _load(rules)
-    console = Console(soft_wrap=True)
+    console = table_console()
     t = Table(title="inputs (in the order of the coder's x)")
     for col in ("input", "range", "terms (mean ± width)", "any"):
         t.add_column(col)
@@ -107,9 +108,9 @@ def extract(
 ) -> None:
     """Print and write the rule base of a trained GBF network, and how far each unit has rotated."""
     import yaml
-    from rich.console import Console
 
     from animat.behaviours.fuzzy.extract import ExtractError, extracted_data, from_run
+    from animat.cli.common import table_console
     from animat.rundir import atomic_write
 
     try:
@@ -122,7 +123,7 @@ def extract(
     text = yaml.safe_dump(extracted_data(rb, shapes, meta), sort_keys=False, allow_unicode=True,
                           default_flow_style=None, width=120)
     atomic_write(path, text)  # before printing: a closed pipe (| head) must not cost the file
-    console = Console(soft_wrap=True)
+    console = table_console()
     where = f", cell {cell}" if "cell_params" in meta else ""
     console.print(_rule_table(rb, f"{module}: one rule per unit (run {run}{where}, {meta['status']})", shapes))
     typer.echo("tilt°: angle of a field's major axis from the nearest axis; coupling: 1 − |H|/Π H_jj "

@@ -461,13 +461,13 @@ def compare(
 
 
 def _paired_text(names: list[str], summaries: list[dict]) -> None:
-    from rich.console import Console
     from rich.table import Table
 
+    from animat.cli.common import table_console
     from animat.compare import paired_table
     from animat.summary_text import interval_text, num
 
-    console = Console(soft_wrap=True)
+    console = table_console()
     sweeps = [n for n, s in zip(names, summaries) if s.get("cells")]
     if sweeps:
         console.print(f"paired differences: {', '.join(sweeps)} {'is a sweep' if len(sweeps) == 1 else 'are sweeps'}"

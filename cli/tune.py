@@ -121,9 +121,9 @@ def tune(
 
 
 def _print_table(plan, rows) -> None:
-    from rich.console import Console
     from rich.table import Table
 
+    from animat.cli.common import table_console
     from animat.tune.table import setting_text
 
     spec = plan.spec
@@ -136,6 +136,6 @@ def _print_table(plan, rows) -> None:
         t.add_row(r.variant, setting_text(r.setting, r.edges), f"{r.tuned:.4g}",
                   f"{c['mean']:.4g} [{c['ci95'][0]:.4g}, {c['ci95'][1]:.4g}]",
                   "—" if d is None else f"{d['mean']:+.4g} [{d['ci95'][0]:+.4g}, {d['ci95'][1]:+.4g}]")
-    Console(soft_wrap=True).print(t)
+    table_console().print(t)
     if any(r.edges for r in rows):
         typer.echo("*: at the edge of its search range (within 5%): widen the range and tune again")
