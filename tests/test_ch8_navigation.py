@@ -90,3 +90,17 @@ def test_full_whole_animat(tmp_path):
     assert outcome.status == "complete"
     summary = json.loads((run_dir / "summary.json").read_text())
     assert all(e["pass"] for e in summary["expect"]), summary["expect"]
+
+
+@pytest.mark.slow
+def test_heterarchy_robustness_over_degraded_cues(tmp_path):
+    """ch8_heterarchy_robustness_fast.yaml (about 200 CPU-s): its claims, and each condition changes what it
+    says — moved landmarks cost the landmark schemata, not path integration; transport costs homing only."""
+    _, run_dir, outcome = _run(SCENARIOS / "ch8_heterarchy_robustness_fast.yaml", tmp_path, workers=2, figures=True)
+    assert outcome.status == "complete"
+    summary = json.loads((run_dir / "summary.json").read_text())
+    assert all(e["pass"] for e in summary["expect"]), summary["expect"]
+    cells = {c["params"]["agent.commands.drive"]: c["metrics"] for c in summary["cells"]}
+    mean = {k: {m: v[m]["mean"] for m in ("home_success", "moved_success", "way_success")} for k, v in cells.items()}
+    assert mean["by_frames.command"]["moved_success"] < mean["by_frames.command"]["home_success"]
+    assert mean["by_homing.command"]["way_success"] < 0.2 < mean["by_homing.command"]["moved_success"]
