@@ -292,8 +292,34 @@ def render_report(run_dir: Path) -> str:
     if not path.is_file():
         raise FileNotFoundError("no summary.json")
     summary = json.loads(path.read_text(encoding="utf-8"))
+    if not isinstance(summary, dict):
+        raise ValueError(f"{path}: not an animat summary (a JSON {type(summary).__name__}, not an object); "
+                         "the file is damaged")
     yaml_text, scenario = _read_yaml(run_dir / "scenario.yaml")
-    meta = _read_json(run_dir / "run.json")
+    meta = _run_meta(_read_json(run_dir / "run.json"))
+    try:
+        return _page(run_dir, summary, yaml_text, scenario, meta)
+    except (TypeError, AttributeError, KeyError, IndexError, ValueError) as exc:
+        raise ValueError(f"{path}: a value of the wrong type ({type(exc).__name__}: {exc}); the file is damaged: "
+                         "re-run the scenario, or --resume it after deleting summary.json") from None
+
+
+def _run_meta(meta: dict) -> dict:
+    """run.json's fields the page shows, those of the wrong type dropped (the page is still drawn)."""
+    out = {}
+    if isinstance(meta.get("file"), str):
+        out["file"] = meta["file"]
+    sets = meta.get("sets")
+    if isinstance(sets, list) and all(isinstance(x, str) for x in sets):
+        out["sets"] = sets
+    if isinstance(meta.get("quick"), bool):
+        out["quick"] = meta["quick"]
+    if isinstance(meta.get("batch"), int) and not isinstance(meta["batch"], bool):
+        out["batch"] = meta["batch"]
+    return out
+
+
+def _page(run_dir: Path, summary: dict, yaml_text: str, scenario: dict, meta: dict) -> str:
     name = summary.get("scenario") or scenario.get("name") or run_dir.name
     about = scenario.get("about") or ""
     status = str(summary.get("status", "unknown"))

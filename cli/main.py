@@ -389,6 +389,9 @@ def report(run_dir: Path = typer.Argument(..., metavar="DIR", help="A run direct
     except FileNotFoundError as exc:
         typer.echo(f"{run_dir}: not a run directory ({exc})", err=True)
         raise typer.Exit(2) from None
+    except ValueError as exc:  # a damaged summary.json (not JSON, not UTF-8, or values of the wrong type)
+        typer.echo(str(exc) if str(exc).startswith(str(run_dir)) else f"{run_dir}/summary.json: {exc}", err=True)
+        raise typer.Exit(2) from None
     typer.echo(str(path))
 
 

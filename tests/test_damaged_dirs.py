@@ -1,7 +1,8 @@
 """Damaged run and tuning directories (issue 26): whatever is wrong with a file in one — truncated, empty,
 random bytes, another encoding, a JSON value of the wrong type, a file swapped in from another run or
-deleted — ``run --resume``, ``report``, ``compare``, ``explain --run`` and ``tune --resume`` end in a located error (exit 2)
-or a correct result (exit 0), never a traceback (exit 3, or an exception out of the command).
+deleted — ``run --resume``, ``report``, ``compare``, ``explain --run`` and ``tune --resume`` end in a
+located error (exit 2) or a correct result (exit 0), never a traceback (exit 3, or an exception out of
+the command).
 
 The default suite draws 60 damages; the slow one 1,000. Each damage is drawn from its own seeded stream,
 so a failure names a case that reruns alone: ``pytest tests/test_damaged_dirs.py -k 'case and 417'``."""

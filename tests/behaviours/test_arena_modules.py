@@ -59,6 +59,37 @@ def test_odometry_without_noise_follows_the_robot_and_drift_bends_it():
     assert 0.01 < bent.out["error"][0] < 0.05
 
 
+def test_a_compass_heading_keeps_drift_out_of_odometry_and_carried_odometry_feels_no_transport():
+    w = example_world(OPEN, np.arange(1), 0)
+    comp = sensor("compass", {}, w)
+    aided = sensor("odometry", {"drift": 0.1, "noise_turn": 0.5}, w)
+    ctx = step_context()
+    for cmd in ([0.5, 0.0], [0.3, 1.0], [0.5, -0.5]):
+        for _ in range(5):
+            go(w, cmd)
+            comp.step({}, ctx)  # the heading now; odometry integrates the tick along the last reading
+            aided.step({"heading": comp.out["heading"]}, ctx)
+    # straight segments are integrated exactly along the compass heading; the arcs' chords are along the
+    # heading at each tick's start, so only the turns' curvature costs (a few mm over 0.65 m)
+    assert aided.out["error"][0] < 0.01
+    assert aided.out["pose"][0, 2] == pytest.approx(w.out["pose"][0, 2], abs=1e-9)  # the heading is the compass's
+    carried = sensor("odometry", {"carried": True}, w)
+    fresh = sensor("odometry", {}, w)
+    for _ in range(5):
+        go(w, [0.5, 0.0])
+        carried.step({}, ctx)
+        fresh.step({}, ctx)
+    before = carried.out["pose"][0].copy()
+    w.reset(np.ones(1, bool))  # a new trial: the robot is put back at its start pose
+    carried.reset(np.ones(1, bool))
+    fresh.reset(np.ones(1, bool))
+    carried.step({}, ctx)
+    fresh.step({}, ctx)
+    np.testing.assert_allclose(carried.out["pose"][0], before)  # it kept the estimate: the move went unfelt
+    assert carried.out["error"][0] > 0.2 and carried.out["travelled"][0] == pytest.approx(0.25)
+    assert fresh.out["error"][0] < 1e-9 and fresh.out["travelled"][0] == 0.0
+
+
 def test_bumper_reports_the_side_of_the_contact():
     spec = {"type": "arena", "size": [4.0, 4.0], "start": {"pose": [3.0, 2.0, -20.0]}}
     w = example_world(spec, np.arange(1), 0)

@@ -40,6 +40,38 @@ def test_places_edges_and_the_heading_to_the_next_place_on_the_route():
     assert out["places"][0] == 3 and out["edges"][0] == 2
 
 
+def test_inside_the_goals_place_the_snapshot_approach_homes_on_the_view_stored_at_the_goal():
+    """Cartwright & Collett 1983: g_i = R(θ) x_i − s_i per landmark seen; their mean, in the robot's frame."""
+    m = standalone(MODULES["topological_map"], {"signature": 2, "approach": "snapshot"},
+                   {"ids": (4,), "xy": (4, 2), "pose": (3,), "place": ()}, world=WORLD)
+    where = {i: np.array([1.0 + i, 1.0]) for i in range(8)}
+
+    def look(ids, pose, place=-1, learn=True):
+        x, y, h = pose
+        c, s = math.cos(h), math.sin(h)
+        xy = np.zeros((1, 4, 2))
+        for k, i in enumerate(ids):  # the landmarks' egocentric positions [ahead, left]
+            dx, dy = where[i] - [x, y]
+            xy[0, k] = (c * dx + s * dy, -s * dx + c * dy)
+        x_in = {"ids": np.array([ids + [-1] * (4 - len(ids))]), "xy": xy, "pose": np.array([pose]),
+                "place": np.array([place])}
+        return m.step(x_in, step_context(learn=learn))
+
+    look([2, 3], (5.0, 0.0, 0.0), place=0)  # standing on the goal at (5, 0): the snapshot is stored
+    pose = (5.4, 0.3, 0.5)  # later, in the goal's place (the same two nearest identities), off the goal
+    out = look([2, 3], pose, learn=False)
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    dx, dy = 5.0 - pose[0], 0.0 - pose[1]
+    assert out["located"][0]
+    np.testing.assert_allclose(out["goal"][0], [c * dx + s * dy, -s * dx + c * dy], atol=1e-12)
+    assert out["confidence"][0] == pytest.approx(1 / (1 + 0.1 / math.sqrt(2)))  # e = √(σ² / n), σ = snapshot_sd
+    none = standalone(MODULES["topological_map"], {"signature": 2, "approach": "none"},
+                      {"ids": (4,), "xy": (4, 2), "pose": (3,), "place": ()}, world=WORLD)
+    m = none
+    look([2, 3], (5.0, 0.0, 0.0), place=0)
+    assert not look([2, 3], pose, learn=False)["located"][0]  # no approach: the goal's place offers nothing
+
+
 def test_a_route_is_walked_backwards_with_the_displacement_negated():
     m = topo()
     see(m, [2, 3], (5.0, 0.0, 0.0), place=0)  # the goal first, then west
@@ -101,6 +133,31 @@ def test_homing_waits_for_the_excursion_and_says_when_it_believes_it_is_home():
     assert at(2.0, 0.0, 0.0, 11.0)["arrived"][0]  # it stays home for the rest of the trial
     home.reset(np.ones(1, bool))
     assert not at(0.0, 0.0, 0.0, 0.0)["arrived"][0]  # a new trial
+
+
+def test_a_spent_home_vector_starts_a_spiral_search_of_growing_loops_about_the_point():
+    """Wehner & Srinivasan 1981: the waypoint walks out along r = search · φ / 2π about the remembered point."""
+    home = standalone(MODULES["homing"], {"search": 0.4, "spent": 0.3}, {"pose": (3,), "travelled": ()})
+    home.reset(np.ones(1, bool))
+
+    def at(x, y, travelled):
+        return home.step({"pose": np.array([[x, y, 0.0]]), "travelled": np.array([travelled])}, step_context())
+
+    out = at(3.0, 0.0, 5.0)
+    assert not out["searching"][0] and np.allclose(out["goal"][0], [-3.0, 0.0])  # the vector to the origin
+    radii, pose = [], np.array([0.1, 0.0])  # the vector is spent (0.1 m < 0.3 m): search
+    for _ in range(12):
+        out = at(*pose, 6.0)
+        assert out["searching"][0] and out["located"][0]
+        waypoint = pose + out["goal"][0]  # heading 0: the robot's frame is the world's
+        phi = float(home.phi[0])
+        assert np.hypot(*waypoint) == pytest.approx(0.4 * phi / (2 * math.pi), abs=1e-12)  # on the spiral
+        assert out["distance"][0] > 0.3  # the next waypoint out of reach, so the robot must drive
+        radii.append(np.hypot(*waypoint))
+        pose = waypoint  # the robot gets there
+    assert radii == sorted(radii) and radii[-1] > 0.4  # loops of growing size: past the first loop's gap
+    home.reset(np.ones(1, bool))
+    assert not at(3.0, 0.0, 0.0)["searching"][0]  # a new trial ends the search
 
 
 def test_location_error_without_an_estimate_scores_where_the_robot_is():
