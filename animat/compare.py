@@ -60,6 +60,21 @@ def _value(v: Any, width: int = 24) -> str:
     return text if len(text) <= width else text[:width - 1] + "…"
 
 
+def check_summary(summary: Any) -> None:
+    """Raise ValueError unless ``summary`` has the shape :func:`paired_table` reads (summary.json of a run:
+    ``metrics`` a mapping of name -> {mean, values: [numbers or null]})."""
+    if not isinstance(summary, dict) or not isinstance(summary.get("scenario"), str):
+        raise ValueError("summary.json names no scenario")
+    metrics = summary.get("metrics") or {}
+    if not isinstance(metrics, dict):
+        raise ValueError(f"summary.json: metrics is a {type(metrics).__name__}, not a mapping")
+    for name, m in metrics.items():
+        values = m.get("values") if isinstance(m, dict) else None
+        if not isinstance(values, list) or not all(v is None or isinstance(v, (int, float)) for v in values) \
+                or not (m.get("mean") is None or isinstance(m.get("mean"), (int, float))):
+            raise ValueError(f"summary.json: metrics.{name} is not {{mean: number, values: [numbers]}}")
+
+
 def paired_table(summaries: list[dict]) -> tuple[list[dict], str | None]:
     """Rows ``{metric, versus, mean_a, mean_b, paired}`` of every metric in all the summaries, each
     later run against the first; and a note when the runs cannot be paired (different seeds or run

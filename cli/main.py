@@ -436,7 +436,7 @@ def compare(
     import matplotlib
 
     matplotlib.use("Agg")
-    from animat.compare import run_labels
+    from animat.compare import check_summary, run_labels
     from animat.plots.curves import compare_curves, read_metrics_csv
 
     if label and len(label) != len(run_dirs):
@@ -446,8 +446,7 @@ def compare(
     for d in run_dirs:
         try:
             summary = json.loads((d / "summary.json").read_text())
-            if not isinstance(summary, dict) or "scenario" not in summary:
-                raise ValueError("summary.json names no scenario")
+            check_summary(summary)
             summaries.append(summary)
             tables.append(read_metrics_csv(d))
         except (OSError, ValueError, KeyError, TypeError) as exc:
