@@ -125,21 +125,34 @@ def test_full_wayfinding(tmp_path, name):
         assert _paired_upper(err["smallest_beta"], err["random"]) < 0.0
 
 
+def _range_run(tmp_path, sets):
+    return _run(SCENARIOS / "ch8_landmark_frames_range.yaml", tmp_path, sets, workers=1)
+
+
+@pytest.mark.slow
+def test_full_range(tmp_path):
+    """ch8_landmark_frames_range.yaml whole (2 cells × 5 runs × 200 queries, about 25 CPU-s): its expect."""
+    run_dir, outcome = _range_run(tmp_path, [])
+    summary = json.loads((run_dir / "summary.json").read_text())
+    assert outcome.status == "complete" and summary["expect"], summary
+    assert all(e["pass"] for e in summary["expect"]), summary["expect"]
+
+
 def test_at_range_goals_beyond_sight_are_located_by_long_chains_and_error_grows_with_the_chain(tmp_path):
-    """ch8_landmark_frames_range.yaml whole (2 cells × 5 runs × 200 queries, about 25 CPU-s): its expect:
-    holds, and in each cell the recorded queries' error grows with the chain (no plateau)."""
+    """The range file on 2 runs (its claims are the full file's, a slow test): in each cell the recorded
+    queries mostly chain several β-units and their error grows with the chain (no plateau)."""
     from animat.rundir import load_npz
 
-    run_dir, outcome = _run(SCENARIOS / "ch8_landmark_frames_range.yaml", tmp_path, [], workers=1)
+    run_dir, outcome = _range_run(tmp_path, ["runs=2", "expect=[]"])
     assert outcome.status == "complete"
-    summary = json.loads((run_dir / "summary.json").read_text())
-    assert summary["expect"] and all(e["pass"] for e in summary["expect"]), summary["expect"]
     probes = load_npz(run_dir / "probes.npz")
     for cell in ("cell0", "cell1"):  # levels, best_first
         located = probes[f"{cell}/frames.located/value"].astype(bool).ravel()
         chain = probes[f"{cell}/frames.chain/value"].ravel()[located]
         error = probes[f"{cell}/score.error/value"].ravel()[located]
         assert np.median(chain) >= 3 and (chain == 1).mean() < 0.25  # most estimates chain several β-units
-        bands = [(1, 1), (2, 3), (4, 5), (6, 7), (8, 12), (13, 99)]
-        medians = [np.median(error[(chain >= lo) & (chain <= hi)]) for lo, hi in bands]
+        # bands wide enough for 2 runs (400 queries a cell; best first rarely stops at 2–4 links): ≥ 15 each
+        bands = [(chain >= lo) & (chain <= hi) for lo, hi in [(1, 1), (2, 4), (5, 8), (9, 99)]]
+        assert min(b.sum() for b in bands) >= 15, (cell, [int(b.sum()) for b in bands])
+        medians = [np.median(error[b]) for b in bands]
         assert medians == sorted(medians), (cell, medians)

@@ -4,7 +4,7 @@ deleted — ``run --resume``, ``report``, ``compare``, ``explain --run`` and ``t
 located error (exit 2) or a correct result (exit 0), never a traceback (exit 3, or an exception out of
 the command).
 
-The default suite draws 60 damages; the slow one 1,000. Each damage is drawn from its own seeded stream,
+The default suite draws 20 damages; the slow one 1,000. Each damage is drawn from its own seeded stream,
 so a failure names a case that reruns alone: ``pytest tests/test_damaged_dirs.py -k 'case and 417'``."""
 
 from __future__ import annotations
@@ -133,12 +133,12 @@ def check(case: int, pristine: dict[str, Path], tmp: Path) -> None:
         assert "Traceback" not in result.output, said
 
 
-@pytest.mark.parametrize("case", range(60))
+@pytest.mark.parametrize("case", range(20))
 def test_a_damaged_directory_is_a_located_error_or_a_correct_result_case(case, pristine, tmp_path):
     check(case, pristine, tmp_path)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("case", range(60, 1000))
+@pytest.mark.parametrize("case", range(20, 1000))
 def test_a_thousand_damaged_directories_case(case, pristine, tmp_path):
     check(case, pristine, tmp_path)
