@@ -53,6 +53,16 @@ one reading's error in each stored coordinate). A target reached by several
 - ``random``: one of them, uniformly (the row's own stream);
 - ``weighted``: their average weighted by 1/ε² (ε combined as (Σ 1/ε²)^−½).
 
+**Self-consistency** (``suspect`` > 0; ours, after the thesis's claim that the representation is robust
+to a landmark that moves): with more landmarks in view than a frame needs, each stored β-unit whose
+frame and target landmarks are all in view predicts where its target should be, X̂_T = Σ βᵢ Xᵢ, against
+where it is seen, X_T. A unit disagrees when |X̂_T − X_T| > ``suspect`` · error_scale · √(Σ βᵢ² + 1) (its
+predicted sd in metres: the frame's three readings propagated, plus the target's). The landmark whose
+checked units mostly disagree (more than half of at least two) is left out of the chain's start, the
+units through it are set aside, and so on while one is left that the rest contradict: a moved landmark
+is dropped rather than chained from (its stored relations still place it where it was learned, so it can
+be reached through the others). The confidence is scaled by the share of checked units that agreed.
+
 The search stops when the goal is known, or after ``max_chain`` levels. That is
 ``spread: levels`` (breadth-first: the shortest chain wins). ``spread: best_first``
 (ours) fixes one target per round instead, the one whose best estimate has the
@@ -101,6 +111,10 @@ class LandmarkFramesParams(Params):
         "levels", description="levels: breadth-first, every target at the shortest chain length (in β-units) "
         "that reaches it; best_first: one target at a time, the one with the smallest predicted error ε "
         "(Dijkstra on ε), so a longer chain of well-shaped frames wins over a short one that amplifies noise")
+    suspect: float = Field(0.0, ge=0.0, description="self-consistency (0: off): a landmark in view whose β-units "
+                           "that can be checked (frame and target in view) mostly predict it more than this many "
+                           "predicted sds off is left out of the chain's start, worst first; the confidence is "
+                           "scaled by the share of checked units that agree (module docstring)")
     locate_while_learning: bool = Field(True, description="search for the goal on learning ticks too (false: a "
                                         "tour whose outputs nothing reads skips the search; outputs: not located)")
     error_scale: float = Field(1.0, gt=0.0, description="metres of error per unit of ε (about one reading's sd: "
@@ -175,6 +189,7 @@ class LandmarkFrames(Module):
                  f"give at least {n}, or leave landmarks out (the default: one unit per identity)")]
 
     def build(self, ctx) -> None:
+        self.agree = 1.0  # this tick's share of checked β-units that agree (suspect > 0)
         view = arena_view(ctx, "landmark_frames")
         p = self.params
         # every identity a landmark_sensor can report (ids or kinds): the default capacity cannot overflow
@@ -321,6 +336,8 @@ class LandmarkFrames(Module):
         where = np.zeros((N, 2))
         err = np.full(N, np.inf)
         nodes, pos = self._view(b, ids, xy, create=False)
+        if p.suspect > 0.0:
+            nodes, pos, self.agree = self._drop_suspects(b, nodes, pos)
         known[nodes], where[nodes], err[nodes] = True, pos, 1.0
         if known[target]:
             return where[target].copy(), 1.0, 0
@@ -383,6 +400,41 @@ class LandmarkFrames(Module):
                 return where[target].copy(), float(err[target]), int(depth[target])
         return np.full(2, np.nan), math.inf, -1
 
+    def _drop_suspects(self, b: int, nodes: np.ndarray, pos: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+        """The landmarks in view less those the view's own β-units contradict, and the share of checked
+        units that agree (module docstring: self-consistency)."""
+        p = self.params
+        if len(nodes) < 4:
+            return nodes, pos, 1.0
+        N = self.L + self.G
+        inview = np.zeros(N, bool)
+        inview[nodes] = True
+        at = np.zeros((N, 2))
+        at[nodes] = pos
+        frame, tgt, beta = self.unit_frame[b], self.unit_target[b], self.unit_beta[b]
+        check = self.unit_alive[b] & (tgt >= 0) & (tgt < self.L) & inview[np.maximum(tgt, 0)] \
+            & inview[frame].all(axis=1)
+        us = np.flatnonzero(check)
+        if not len(us):
+            return nodes, pos, 1.0
+        predicted = np.einsum("uk,ukd->ud", beta[us], at[frame[us]])
+        sd = p.error_scale * np.sqrt((beta[us] ** 2).sum(axis=1) + 1.0)  # the frame's readings and the target's
+        bad = np.hypot(*(predicted - at[tgt[us]]).T) > p.suspect * sd
+        members = np.concatenate([frame[us], tgt[us][:, None]], axis=1)
+        live = np.ones(len(us), bool)
+        dropped = np.zeros(N, bool)
+        while live.any():
+            involved = np.bincount(members[live].ravel(), minlength=N)
+            wrong = np.bincount(members[live & bad].ravel(), minlength=N)
+            share = np.where(involved >= 2, wrong / np.maximum(involved, 1), 0.0)
+            worst = int(np.argmax(share))
+            if share[worst] <= 0.5:
+                break
+            dropped[worst] = True  # the worst first: the units through it no longer accuse the others
+            live &= ~(members == worst).any(axis=1)
+        keep = ~dropped[nodes]
+        return nodes[keep], pos[keep], float(1.0 - bad.mean())
+
     def known_in_view(self, b: int, ids: np.ndarray, xy: np.ndarray) -> np.ndarray:
         """The landmark units this view gives (chain length 0): each identity in view once, with a unit."""
         return self._view(b, ids, xy, create=False)[0]
@@ -412,6 +464,7 @@ class LandmarkFrames(Module):
         for b in np.flatnonzero(active):
             if ctx.learn:
                 self._learn(b, ids[b], xy[b], int(place[b]) if place is not None else -1)
+            self.agree = 1.0
             if target >= 0 and (p.locate_while_learning or not ctx.learn):
                 g, e, n = self.locate(b, ids[b], xy[b], target)
             else:
@@ -421,7 +474,7 @@ class LandmarkFrames(Module):
             out["bearing"][b] = math.atan2(g[1], g[0]) if ok else 0.0
             out["distance"][b] = math.hypot(g[0], g[1]) if ok else 0.0
             out["located"][b] = ok
-            out["confidence"][b] = 1.0 / (1.0 + p.error_scale * e) if ok else 0.0
+            out["confidence"][b] = self.agree / (1.0 + p.error_scale * e) if ok else 0.0
             out["chain"][b] = n
             out["units"][b] = self.unit_alive[b].sum()
             out["landmark_units"][b] = (self.lm_id[b] >= 0).sum()

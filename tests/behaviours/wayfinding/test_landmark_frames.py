@@ -138,6 +138,30 @@ def test_best_first_spreading_finds_the_same_exact_chain_within_max_chain(max_ch
         assert out["chain"][0] == 3 and np.abs(out["goal"][0] - truth(goal, pose)).max() < 1e-9
 
 
+def test_self_consistency_drops_a_moved_landmark_and_still_locates_the_goal_exactly():
+    rng = np.random.default_rng(3)
+    pts = {i: (float(rng.uniform(0, 10)), float(rng.uniform(0, 10))) for i in range(8)}
+    goal = (5.0, 5.0)
+    plain, checked = frames(error_scale=0.05), frames(suspect=3.0, error_scale=0.05)
+    for _ in range(30):  # a noise-free tour from viewpoints that see every landmark
+        pose = (float(rng.uniform(0, 10)), float(rng.uniform(0, 10)), 0.0)
+        for mod in (plain, checked):
+            tick(mod, pts, pose)
+    for mod in (plain, checked):  # the goal coded in the frame of landmarks 1, 2, 3 only
+        tick(mod, {i: pts[i] for i in (1, 2, 3)}, (*goal, 0.0), place=0)
+    pose = (1.0, 9.0, 0.3)
+    same = [float(tick(mod, pts, pose, learn=False)["confidence"][0]) for mod in (plain, checked)]
+    assert same[0] > 0.0 and same[1] == same[0]  # nothing moved: every checked unit agrees
+    moved = {**pts, 2: (pts[2][0] + 2.0, pts[2][1])}  # landmark 2 stands 2 m from where it was learned
+    out = [tick(mod, moved, pose, learn=False) for mod in (plain, checked)]
+    error = [float(np.hypot(*(o["goal"][0] - truth(goal, pose)))) for o in out]
+    assert out[0]["located"][0] and out[1]["located"][0]
+    # checked: 2 is left out of the chain's start, reached through the others (where it was learned), and
+    # the goal from it; plain: the goal straight from the frame {1, 2, 3} as seen, 2 m off in one landmark
+    assert error[1] < 1e-9 < 0.1 < error[0] and out[1]["chain"][0] == 2 and out[0]["chain"][0] == 1
+    assert out[1]["confidence"][0] < same[1]  # fewer checked units agree
+
+
 def test_noise_costs_accuracy_and_the_choice_rules_differ():
     rng = np.random.default_rng(1)
     pts = {i: (float(rng.uniform(0, 12)), float(rng.uniform(0, 12))) for i in range(8)}
