@@ -27,6 +27,48 @@ def partial_trials(s: dict) -> int:
     return total
 
 
+def _plain(x: Any) -> Any:
+    """``x`` with every NaN or infinity as None: strict JSON."""
+    if isinstance(x, float):
+        return x if math.isfinite(x) else None
+    if isinstance(x, dict):
+        return {k: _plain(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_plain(v) for v in x]
+    return x
+
+
+def machine_text(outcome, fmt: str) -> str:
+    """``--format json``: {run_dir, status, exit_code, summary} (summary.json's content, NaN as null);
+    ``--format csv``: one row per cell and metric — the cell's sweep params, metric, mean, sd, the 95 %
+    interval, n (empty where undefined)."""
+    import csv
+    import io
+    import json
+
+    s = outcome.summary
+    if fmt == "json":
+        doc = {"run_dir": str(outcome.path), "status": outcome.status, "exit_code": outcome.exit_code,
+               "summary": s}
+        return json.dumps(_plain(doc), allow_nan=False, default=str) + "\n"
+    cells = s.get("cells") or [{"params": {}, "metrics": s.get("metrics", {})}]
+    axes = list(dict.fromkeys(a for c in cells for a in c.get("params", {})))
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["cell", *axes, "metric", "mean", "sd", "ci_low", "ci_high", "n"])
+
+    def cell_text(v: Any) -> str:
+        v = _plain(v)
+        return "" if v is None else str(v)
+
+    for i, c in enumerate(cells):
+        for name, m in c.get("metrics", {}).items():
+            lo, hi = (m.get("ci95") or [None, None])[:2]
+            w.writerow([i, *(cell_text(c["params"].get(a)) for a in axes), name, cell_text(m.get("mean")),
+                        cell_text(m.get("sd")), cell_text(lo), cell_text(hi), cell_text(m.get("n"))])
+    return buf.getvalue()
+
+
 def closing_text(outcome, quiet: bool) -> None:
     """Print the end of a run (see the module docstring)."""
     from rich.table import Table

@@ -26,6 +26,8 @@ app.command(name="validate")(validate.validate)  # animat validate FILE: a scena
 
 SET_HELP = "Override a value: path.to.key=value (repeatable)."
 BACKEND_HELP = "Where jobs run: local (processes on this machine) or ray (docs/scaling.md)."
+FORMAT_HELP = ("table (for people), json (the run directory, status and summary.json) or csv (one row per cell "
+               "and metric): for scripts; json and csv print nothing else on stdout.")
 ADDRESS_HELP = "With --backend ray: the cluster to join (HOST:PORT from `ray start --head`); default: a local Ray."
 
 
@@ -77,7 +79,8 @@ def _backend(name: str, address: str | None, workers: int | None):
 
 
 def _execute(scenario, source: dict, out_dir: Path | None, resume: Path | None, workers, batch,
-             quiet: bool, figures: bool, backend: str = "local", address: str | None = None) -> None:
+             quiet: bool, figures: bool, backend: str = "local", address: str | None = None,
+             fmt: str = "table") -> None:
     from animat.backends import BackendError
     from animat.rundir import RunDir, RunDirError
     from animat.runs import new_run_dir, run_scenario
@@ -88,8 +91,10 @@ def _execute(scenario, source: dict, out_dir: Path | None, resume: Path | None, 
         except RunDirError as exc:
             _stop(str(exc))
     if resume is not None and _finished(resume):
-        typer.echo(f"{resume}: already complete; nothing to resume (results: {resume / 'summary.json'})")
+        typer.echo(f"{resume}: already complete; nothing to resume (results: {resume / 'summary.json'})",
+                   err=fmt != "table")
         raise typer.Exit(0)
+    quiet = quiet or fmt != "table"
     engine = _backend(backend, address, workers)
     try:
         out = resume if resume else new_run_dir(scenario, out_dir or Path("runs"))
@@ -102,11 +107,20 @@ def _execute(scenario, source: dict, out_dir: Path | None, resume: Path | None, 
         _stop(str(exc))
     finally:
         engine.close()
-    from animat.cli.closing import closing_text
+    from animat.cli.closing import closing_text, machine_text
 
-    closing_text(outcome, quiet)
+    if fmt == "table":
+        closing_text(outcome, quiet)
+    else:
+        typer.echo(machine_text(outcome, fmt), nl=False)
     _failures(outcome)
     raise typer.Exit(outcome.exit_code)
+
+
+def _check_format(fmt: str) -> None:
+    if fmt not in ("table", "json", "csv"):
+        typer.echo(f"--format: expected table, json or csv, got {fmt!r}", err=True)
+        raise typer.Exit(2)
 
 
 def _failures(outcome) -> None:
@@ -163,10 +177,12 @@ def run(
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar or metrics table: print the run "
                                "directory (and the expect verdicts)."),
     no_figures: bool = typer.Option(False, "--no-figures", help="Skip drawing figures."),
+    fmt: str = typer.Option("table", "--format", help=FORMAT_HELP),
     view: bool = typer.Option(False, "--view", help="Watch run 0 of an arena scenario live in a pygame window "
                               "(the 'view' extra); writes nothing."),
 ) -> None:
     """Run a scenario: metrics, figures, summary and expect verdicts into a run directory."""
+    _check_format(fmt)
     if view:
         _view(file, set_, quick)
     if resume is not None:
@@ -179,13 +195,13 @@ def run(
                        "--no-figures); to change the scenario, start a new run", err=True)
             raise typer.Exit(2)
         _execute(scenario, source, None, resume, workers, source.get("batch") or batch, quiet, not no_figures,
-                 backend, address)
+                 backend, address, fmt)
     if file is None:
         typer.echo("give a scenario file (or --resume DIR)", err=True)
         raise typer.Exit(2)
     scenario = _load(file, set_, quick, quiet)
     source = {"file": str(file), "text": _text(file), "sets": set_, "quick": quick}
-    _execute(scenario, source, out, None, workers, batch, quiet, not no_figures, backend, address)
+    _execute(scenario, source, out, None, workers, batch, quiet, not no_figures, backend, address, fmt)
 
 
 def _view(file: Path | None, sets: list[str], quick: bool) -> None:
@@ -291,12 +307,14 @@ def sweep(
     quick: bool = typer.Option(False, "--quick"),
     quiet: bool = typer.Option(False, "--quiet", "-q"),
     no_figures: bool = typer.Option(False, "--no-figures"),
+    fmt: str = typer.Option("table", "--format", help=FORMAT_HELP),
 ) -> None:
     """Run a grid of cells (the scenario's sweep: plus --grid), each with its seeds."""
+    _check_format(fmt)
     sets = list(set_) + _grid_sets(grid)
     scenario = _load(file, sets, quick, quiet)
     source = {"file": str(file), "text": _text(file), "sets": sets, "quick": quick}
-    _execute(scenario, source, out, None, workers, batch, quiet, not no_figures, backend, address)
+    _execute(scenario, source, out, None, workers, batch, quiet, not no_figures, backend, address, fmt)
 
 
 @app.command()

@@ -12,6 +12,7 @@ from importlib.metadata import version
 from pathlib import Path
 
 import numpy as np
+import pytest
 from conftest import cpu_seconds, wait_until
 from typer.testing import CliRunner
 
@@ -255,3 +256,43 @@ def test_piped_output_with_columns_unset_prints_every_cell_whole(tmp_path):
     bar = next(ln for ln in r.stdout.splitlines() if "trials" in ln and "ticks" in ln)
     assert bar.startswith("a-scenario-whose-name-is-long-enough-to-be-cut-at-eighty-columns ")
     assert re.search(r"│ an_error_measure_with_a_rather_long_name │ mean < 10 +│ lam=0.987654321 │", r.stdout), r.stdout
+
+
+SWEPT = """\
+name: fmt-check
+runs: 3
+world: {type: random_walk, states: 5}
+agent:
+  modules:
+    code: {type: onehot, inputs: {index: world.state}, size: 5}
+    critic: {type: td_critic, inputs: {features: code.out, reward: world.reward, done: world.done}}
+schedule: {trials: 5}
+metrics:
+  - {name: rms_error, rms: [critic.weights, world.ideal]}
+sweep:
+  agent.modules.critic.lam: [0.1, 0.9]
+expect:
+  - {metric: rms_error, rule: "mean < 10", where: {agent.modules.critic.lam: 0.9}}
+"""
+
+
+@pytest.mark.parametrize("command", ["run", "sweep"])
+def test_format_json_and_csv_print_only_the_results_for_scripts(tmp_path, command):
+    import csv as csvlib
+
+    path = _file(tmp_path, SWEPT)
+    r = animat(command, str(path), "--out", str(tmp_path / "j"), "--workers", "1", "--format", "json")
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(r.stdout)  # the whole of stdout is one JSON document
+    run_dir = Path(doc["run_dir"])
+    assert doc["status"] == "complete" and doc["exit_code"] == 0
+    assert doc["summary"] == json.loads((run_dir / "summary.json").read_text())
+    r = animat(command, str(path), "--out", str(tmp_path / "c"), "--workers", "1", "--format", "csv")
+    assert r.returncode == 0, r.stderr
+    rows = list(csvlib.DictReader(r.stdout.splitlines()))
+    summary = json.loads(next((tmp_path / "c").glob("*/*/summary.json")).read_text())
+    expected = [(str(i), str(c["params"]["agent.modules.critic.lam"]), name, m["mean"])
+                for i, c in enumerate(summary["cells"]) for name, m in c["metrics"].items()]
+    assert [(w["cell"], w["agent.modules.critic.lam"], w["metric"], float(w["mean"])) for w in rows] == expected
+    bad = animat(command, str(path), "--format", "xml")
+    assert bad.returncode == 2 and bad.stderr.strip() == "--format: expected table, json or csv, got 'xml'"
