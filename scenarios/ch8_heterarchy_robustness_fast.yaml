@@ -213,7 +213,7 @@ figures:
      title: "Homing tests with 4 of 16 landmarks moved 2 m: success by strategy"}
   - {kind: sweep, metric: way_success, x: agent.commands.drive, file: way-success.png,
      title: "Way-finding tests after passive transport: success by strategy"}
-quick:
+quick:                            # a smoke run, too short for any claim
   runs: 2
   expect: []
   figures: []
@@ -221,3 +221,12 @@ quick:
   schedule.phases.0.max_steps: 100
   schedule.phases.1.trials: 1
   schedule.phases.1.max_steps: 200
+  agent.modules.clock.ticks: 50
+  schedule.phases.3.trials: 1
+  schedule.phases.3.max_steps: 150
+  schedule.phases.4.trials: 1
+  schedule.phases.4.max_steps: 150
+  schedule.phases.5.trials: 1
+  schedule.phases.5.max_steps: 150
+  schedule.phases.6.trials: 1
+  schedule.phases.6.max_steps: 150

@@ -224,8 +224,8 @@ quick:                            # a smoke run, too short for any claim (the _f
   schedule.phases.0.max_steps: 100
   schedule.phases.1.trials: 1
   schedule.phases.1.max_steps: 200
-  schedule.phases.3.trials: 2
-  schedule.phases.3.max_steps: 400
-  schedule.phases.4.trials: 2
-  schedule.phases.4.max_steps: 400
-  agent.modules.clock.ticks: 100
+  agent.modules.clock.ticks: 50
+  schedule.phases.3.trials: 1
+  schedule.phases.3.max_steps: 150
+  schedule.phases.4.trials: 1
+  schedule.phases.4.max_steps: 150

@@ -184,3 +184,16 @@ figures:
      colour_when: {by_arbiter.winner: 3},
      landmarks: true, phase: home, at: [0, 1], where: {agent.commands.drive: by_arbiter.command},
      file: arbiter-trajectories.png, title: "Run 0, homing tests 1–2: the way home coloured by the model followed"}
+quick:                            # a smoke run, too short for any claim
+  runs: 2
+  expect: []
+  figures: []
+  schedule.phases.0.trials: 3
+  schedule.phases.0.max_steps: 100
+  schedule.phases.1.trials: 1
+  schedule.phases.1.max_steps: 200
+  agent.modules.clock.ticks: 50
+  schedule.phases.3.trials: 1
+  schedule.phases.3.max_steps: 150
+  schedule.phases.4.trials: 1
+  schedule.phases.4.max_steps: 150
