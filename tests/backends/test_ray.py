@@ -85,7 +85,8 @@ def test_a_lost_ray_worker_s_task_runs_once_more(tmp_path, testkit, local_ray):
 
 def test_ctrl_c_stops_the_tasks_and_resume_on_ray_reaches_the_same_bytes(tmp_path, testkit, local_ray,
                                                                          monkeypatch):
-    sets = ["schedule.trials=1000", "sweep.agent.modules.critic.lam=[0.0, 1.0]"]
+    # long enough that no task can end before the Ctrl-C reaches it, even on a loaded machine
+    sets = ["schedule.trials=4000", "sweep.agent.modules.critic.lam=[0.0, 1.0]"]
     whole = run(tmp_path, "whole", sets, backend=make_backend("local", workers=1))
     seen = []
 
