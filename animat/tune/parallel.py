@@ -34,7 +34,7 @@ from typing import Any
 
 from .pack import BatchRun
 from .space import distributions
-from .study import Evaluation, SettingRun, others_running, setting_line, used
+from .study import Evaluation, SettingRun, others_running, recover, setting_line, used
 from .subject import Plan, Subject
 
 
@@ -165,6 +165,8 @@ def run_studies(plan: Plan, subjects: list[Subject], studies: list, outs: list[P
     while wait and any(others_running(st) for st in studies):  # another process still evaluates settings
         if holder["interrupt"]:
             return "interrupted"
+        if sum(recover(st) for st in studies):  # one of them died: its settings queued again, ours to run
+            return run_studies(plan, subjects, studies, outs, holder, echo, wait, backend, slots)
         time.sleep(2.0)
     return "complete"
 

@@ -381,14 +381,24 @@ def used(study) -> int:
     return n
 
 
-def recover(study) -> int:
-    """Settings left RUNNING by a process of this machine that is gone (killed, not interrupted) are
-    marked failed and queued again with the same params; returns how many."""
+def recover(study, untagged_after: float = 30.0) -> int:
+    """Settings left RUNNING by a process that is gone (killed, not interrupted) are marked failed and
+    queued again with the same params; returns how many. Gone: a process of this machine (``host``) whose
+    ``pid`` no longer exists, or — a process killed between asking for a setting and tagging it with its
+    host and pid — a setting untagged for more than ``untagged_after`` seconds (a live process tags its
+    setting at once)."""
+    import datetime
+
     from optuna.trial import TrialState
 
     host, n = socket.gethostname(), 0
+    now = datetime.datetime.now()
     for t in study.get_trials(deepcopy=False, states=(TrialState.RUNNING,)):
-        if t.user_attrs.get("host") == host and not _alive(int(t.user_attrs.get("pid", -1))):
+        if "host" in t.user_attrs:
+            gone = t.user_attrs["host"] == host and not _alive(int(t.user_attrs.get("pid", -1)))
+        else:
+            gone = t.datetime_start is not None and (now - t.datetime_start).total_seconds() > untagged_after
+        if gone:
             study.tell(t.number, state=TrialState.FAIL)
             study.enqueue_trial(t.params, user_attrs={"resumes": t.number})
             n += 1

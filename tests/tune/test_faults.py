@@ -328,3 +328,32 @@ def test_kill_9_at_random_points_then_resume_ends_as_the_uninterrupted_study(tmp
 @pytest.mark.slow
 def test_kill_9_at_twenty_random_points(tmp_path_factory, straight):
     _kill_cases(20, tmp_path_factory, straight)
+
+
+def test_a_setting_left_running_by_a_dead_process_is_queued_again_even_if_it_was_never_tagged(tmp_path):
+    """A tune killed between asking Optuna for a setting and tagging it with its host and pid left it
+    RUNNING with no owner: --resume waited for it forever. Now: a dead owner's setting at once, an
+    untagged one once it is older than a live process could leave it."""
+    import socket
+
+    from optuna.trial import TrialState
+
+    from animat.tune.study import recover
+
+    study = optuna.create_study(storage=f"sqlite:///{tmp_path / 'study.db'}", study_name="s")
+    dist = {"x": optuna.distributions.FloatDistribution(0.0, 1.0)}
+    mine = study.ask(dist)  # a live process's (this one's)
+    for k, v in (("host", socket.gethostname()), ("pid", os.getpid())):
+        mine.set_user_attr(k, v)
+    dead = study.ask(dist)
+    proc = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True)
+    for k, v in (("host", socket.gethostname()), ("pid", int(proc.stdout))):  # a pid that has exited
+        dead.set_user_attr(k, v)
+    untagged = study.ask(dist)  # killed before it could tag it
+    assert recover(study, untagged_after=3600.0) == 1  # the dead process's; the untagged one is too young
+    assert recover(study, untagged_after=0.0) == 1  # now the untagged one too
+    states = {t.number: t.state for t in study.get_trials(deepcopy=False)}
+    assert states[mine.number] == TrialState.RUNNING
+    assert states[dead.number] == TrialState.FAIL and states[untagged.number] == TrialState.FAIL
+    queued = [t for t in study.get_trials(deepcopy=False) if t.state == TrialState.WAITING]
+    assert sorted(t.user_attrs["resumes"] for t in queued) == [dead.number, untagged.number]
