@@ -69,6 +69,33 @@ def machine_text(outcome, fmt: str) -> str:
     return buf.getvalue()
 
 
+def paired_machine_text(names: list[str], summaries: list[dict], figure, fmt: str) -> str:
+    """``animat compare --format json|csv``: each metric of each later run against the first (its mean,
+    the first's, and where the seeds pair, the mean difference per seed, its 95 % interval and n)."""
+    import csv
+    import io
+    import json
+
+    from animat.compare import paired_table
+
+    rows, note = ([], None) if any(s.get("cells") for s in summaries) else paired_table(summaries)
+    out = [{"metric": r["metric"], "run": names[r["versus"]], "first": names[0], "mean_first": r["mean_a"],
+            "mean_run": r["mean_b"], "delta": (r["paired"] or {}).get("mean"),
+            "ci_low": ((r["paired"] or {}).get("ci95") or [None, None])[0],
+            "ci_high": ((r["paired"] or {}).get("ci95") or [None, None])[1], "n": (r["paired"] or {}).get("n")}
+           for r in rows]
+    if fmt == "json":
+        return json.dumps(_plain({"figure": str(figure), "labels": names, "paired": out, "note": note}),
+                          allow_nan=False, default=str) + "\n"
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    cols = ["metric", "run", "first", "mean_first", "mean_run", "delta", "ci_low", "ci_high", "n"]
+    w.writerow(cols)
+    for r in out:
+        w.writerow(["" if _plain(r[c]) is None else r[c] for c in cols])
+    return buf.getvalue()
+
+
 def closing_text(outcome, quiet: bool) -> None:
     """Print the end of a run (see the module docstring)."""
     from rich.table import Table

@@ -446,10 +446,14 @@ def compare(
     label: list[str] = typer.Option([], "--label", help="A legend label per DIR (default: the scenario name, and "
                                     "what differs where two share it)."),
     phase: str | None = typer.Option(None, "--phase", help="Only trials of this phase."),
+    fmt: str = typer.Option("table", "--format", help="table, or for scripts json ({figure, labels, paired, "
+                            "note}) or csv (one row per metric and run): nothing else on stdout."),
 ) -> None:
     """Draw one learning curve per run directory on one plot, and print each metric's paired
     difference per seed (every later DIR against the first) with its 95% interval."""
     import json
+
+    _check_format(fmt)
 
     import matplotlib
 
@@ -476,8 +480,13 @@ def compare(
     except KeyError as exc:
         typer.echo(str(exc.args[0]), err=True)
         raise typer.Exit(2) from None
-    _paired_text(names, summaries)
-    typer.echo(str(out))
+    if fmt == "table":
+        _paired_text(names, summaries)
+        typer.echo(str(out))
+    else:
+        from animat.cli.closing import paired_machine_text
+
+        typer.echo(paired_machine_text(names, summaries, out, fmt), nl=False)
 
 
 def _paired_text(names: list[str], summaries: list[dict]) -> None:

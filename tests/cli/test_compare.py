@@ -96,3 +96,24 @@ def test_compare_reports_paired_differences_per_seed(tmp_path):
                            env={"COLUMNS": "200"})
     assert r.exit_code == 0 and "means (not paired)" in r.output
     assert "not paired: the runs do not share their seeds" in r.output
+
+
+def test_format_json_and_csv_give_the_paired_differences_for_scripts(tmp_path):
+    import csv
+    import json
+
+    from animat.compare import paired_table
+
+    a, b = _run(tmp_path, 0.0), _run(tmp_path, 0.9)
+    fig = tmp_path / "c.png"
+    r = CliRunner().invoke(app, ["compare", str(a), str(b), "-o", str(fig), "--format", "json"])
+    assert r.exit_code == 0, r.output
+    doc = json.loads(r.output)  # the whole of stdout is one JSON document
+    summaries = [json.loads((d / "summary.json").read_text()) for d in (a, b)]
+    rows, note = paired_table(summaries)
+    assert doc["figure"] == str(fig) and doc["labels"] == ["walk-0.0", "walk-0.9"] and doc["note"] == note
+    assert [(p["metric"], p["delta"]) for p in doc["paired"]] == [(w["metric"], w["paired"]["mean"]) for w in rows]
+    r = CliRunner().invoke(app, ["compare", str(a), str(b), "-o", str(fig), "--format", "csv"])
+    assert r.exit_code == 0, r.output
+    table = list(csv.DictReader(r.output.splitlines()))
+    assert [(t["metric"], float(t["mean_run"])) for t in table] == [(w["metric"], w["mean_b"]) for w in rows]
