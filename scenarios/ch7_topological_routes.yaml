@@ -66,8 +66,9 @@ expect:
   # Design seed: 1993 (and 7). Checked on unseen seeds 101, 202, 303: routes from 0.2765, 0.238, 0.2525 of the
   # viewpoints, 0.231, 0.1775, 0.212 after 2 moved (ratio 0.84, 0.75, 0.84); 202 failed "mean >= 0.25". Further
   # seeds 404, 505, 606: 0.2515, 0.2645, 0.1495 (moved: 0.2175, 0.2155, 0.1165; ratio 0.86, 0.81, 0.78). The first
-  # rule was restated after the check at 0.1, which all 8 seed sets satisfy (none is left unseen for it); the
-  # ratio rule holds on all 8.
+  # rule was restated after the check at 0.1, which all 8 seed sets satisfy; the ratio rule holds on all 8.
+  # Checked after the restatement on seeds 707, 808, 909, never run before: route fraction 0.2495, 0.22, 0.244,
+  # ratio 0.75, 0.80, 0.83 (2 moved against none): both rules hold.
   - {metric: route_fraction, rule: "mean >= 0.1",
      where: {agent.modules.eyes.noise_distance: 0.0, schedule.phases.2.world.layout.landmarks.moved: 0},
      thesis: "route knowledge is cheap but covers only what was walked (thesis ch. 7); ours"}

@@ -6,8 +6,8 @@ about: >-
   Q-learning learns the values of the optimal path along the cliff's edge (13 moves) and falls
   off it now and then while exploring, so its online return is worse. One sweep cell per learner:
   both read the same world, and the command decides which of them acts (the other does not step).
-  Designed on seed 66 (the file's seed); checked also with --set seed=2018 and --set seed=1989
-  (benchmarks/README.md and scenarios/README.md give the numbers of all three).
+  Designed on seed 66 (the file's seed); checked also with --set seed=2018, 1989 and 7
+  (scenarios/README.md gives the numbers of all four).
 seed: 66
 runs: 50
 world:

@@ -33,6 +33,8 @@ metrics:
   - {name: first50_steps, column: trial_steps, first: 50}
   - {name: last20_return, column: trial_return, last: 20}
 expect:
+  # Design seed: 101 (the file's). Checked on seeds 7, 11, 2024 (not used for design): mean return of the
+  # last 20 episodes −105.4, −105.8, −103.8 over 10 runs each; the rule holds on all three.
   - {metric: last20_return, rule: "mean > -150", thesis: "S&B fig. 10.2: about 120–150 steps an episode after 500 episodes"}
 figures:
   - {kind: learning_curve, metric: trial_steps, file: steps-per-episode.png}

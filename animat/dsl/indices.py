@@ -35,6 +35,14 @@ def index_problems(spec: Any, figures: list, doc: Document, top: bool = True) ->
     def overridden(*paths: tuple) -> bool:
         return any(doc.where(p)[0] == "--set" for p in paths)
 
+    def index_past(path: tuple, keys: list[tuple], what: str, count: str) -> None:
+        """A figure's run or cell past the scenario's: an error, or a warning where an override shrank it."""
+        if overridden(*keys):
+            warnings.append(doc.problem(path, f"{what} of this run, which an override shortened to {count}: "
+                                        "the figure is skipped"))
+        else:
+            errors.append(doc.problem(path, f"{what}: the scenario has {count}"))
+
     def trial_index(path: tuple, k: int, phase: str | None, then: str) -> None:
         names = [phase] if phase in trials else list(trials)
         n, key = max((trials[name] for name in names), key=lambda t: t[0])
@@ -60,20 +68,12 @@ def index_problems(spec: Any, figures: list, doc: Document, top: bool = True) ->
         path = ("figures", i)
         run = getattr(fig, "run", None)
         if isinstance(run, int) and run >= spec.runs:
-            if overridden(("runs",)):
-                warnings.append(doc.problem(path + ("run",), f"run {run} (0-based) is not a run of this run, which "
-                                            f"an override shortened to {spec.runs}: the figure is skipped"))
-            else:
-                errors.append(doc.problem(path + ("run",), f"run {run} (0-based) is not a run: the scenario has "
-                                          f"{spec.runs} run{'s' if spec.runs != 1 else ''}"))
+            index_past(path + ("run",), [("runs",)], f"run {run} (0-based) is not a run",
+                       f"{spec.runs} run{'s' if spec.runs != 1 else ''}")
         cell = getattr(fig, "cell", None)
         if top and isinstance(cell, int) and cell >= cells:
-            if overridden(("sweep",), *(("sweep", a) for a in spec.sweep or {})):
-                warnings.append(doc.problem(path + ("cell",), f"cell {cell} (0-based) is not a sweep cell of this "
-                                            f"run, which an override shortened to {cells}: the figure is skipped"))
-            else:
-                errors.append(doc.problem(path + ("cell",), f"cell {cell} (0-based) is not a sweep cell: the "
-                                          f"scenario has {cells}"))
+            index_past(path + ("cell",), [("sweep",), *(("sweep", a) for a in spec.sweep or {})],
+                       f"cell {cell} (0-based) is not a sweep cell", str(cells))
         phase = getattr(fig, "phase", None)
         at = getattr(fig, "at", None)
         for j, k in enumerate(at if isinstance(at, list) else []):
