@@ -40,5 +40,5 @@ def wait_until(cond, timeout: float = 120.0, poll: float = 0.02) -> bool:
     while time.monotonic() < deadline:
         if cond():
             return True
-        time.sleep(poll)
+        time.sleep(poll)  # the poll interval: what is awaited is cond(), an observable event
     return bool(cond())

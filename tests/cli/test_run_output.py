@@ -229,35 +229,6 @@ def test_describe_prints_defaults_as_yaml():
     assert "default {centre: 0.5, spread: 0.01, width: 0.1}" in gbf and "GBFInit(" not in gbf
 
 
-def test_piped_output_with_columns_unset_prints_every_cell_whole(tmp_path):
-    """Through a pipe (a script, a log, CI) the closing tables are as wide as they need: no value cut."""
-    text = textwrap.dedent("""\
-        name: a-scenario-whose-name-is-long-enough-to-be-cut-at-eighty-columns
-        runs: 3
-        world: {type: random_walk, states: 5}
-        agent:
-          modules:
-            code: {type: onehot, inputs: {index: world.state}, size: 5}
-            critic: {type: td_critic, inputs: {features: code.out, reward: world.reward, done: world.done}}
-        schedule: {trials: 5}
-        metrics:
-          - {name: an_error_measure_with_a_rather_long_name, rms: [critic.weights, world.ideal]}
-        sweep:
-          agent.modules.critic.lam: [0.123456789, 0.987654321]
-        expect:
-          - {metric: an_error_measure_with_a_rather_long_name, rule: "mean < 10",
-             where: {agent.modules.critic.lam: 0.987654321}}
-        """)
-    path = _file(tmp_path, text)
-    env = {k: v for k, v in os.environ.items() if k != "COLUMNS"}
-    r = animat("run", str(path), "--out", str(tmp_path / "runs"), "--workers", "1", env=env)
-    assert r.returncode == 0, r.stderr
-    assert "…" not in r.stdout
-    bar = next(ln for ln in r.stdout.splitlines() if "trials" in ln and "ticks" in ln)
-    assert bar.startswith("a-scenario-whose-name-is-long-enough-to-be-cut-at-eighty-columns ")
-    assert re.search(r"│ an_error_measure_with_a_rather_long_name │ mean < 10 +│ lam=0.987654321 │", r.stdout), r.stdout
-
-
 SWEPT = """\
 name: fmt-check
 runs: 3
@@ -274,6 +245,23 @@ sweep:
 expect:
   - {metric: rms_error, rule: "mean < 10", where: {agent.modules.critic.lam: 0.9}}
 """
+
+
+def test_piped_output_with_columns_unset_prints_every_cell_whole(tmp_path):
+    """Through a pipe (a script, a log, CI) the closing tables are as wide as they need: no value cut."""
+    text = (SWEPT.replace("fmt-check", "a-scenario-whose-name-is-long-enough-to-be-cut-at-eighty-columns")
+            .replace("rms_error", "an_error_measure_with_a_rather_long_name")
+            .replace("0.9", "0.987654321").replace("[0.1,", "[0.123456789,"))
+    path = _file(tmp_path, text)
+    env = {k: v for k, v in os.environ.items() if k != "COLUMNS"}
+    r = animat("run", str(path), "--out", str(tmp_path / "runs"), "--workers", "1", env=env)
+    assert r.returncode == 0, r.stderr
+    assert "…" not in r.stdout
+    bar = next(ln for ln in r.stdout.splitlines() if "trials" in ln and "ticks" in ln)
+    assert bar.startswith("a-scenario-whose-name-is-long-enough-to-be-cut-at-eighty-columns ")
+    assert re.search(r"│ an_error_measure_with_a_rather_long_name │ mean < 10 +│ lam=0.987654321 │", r.stdout), r.stdout
+
+
 
 
 @pytest.mark.parametrize("command", ["run", "sweep"])
