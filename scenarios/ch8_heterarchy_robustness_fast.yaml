@@ -193,6 +193,8 @@ expect:
   # −0.067 [−0.133, −0.000], consensus −0.033 [−0.081, +0.014]; home and noisy 0. No condition where the
   # heterarchy beats its best part. The bound on frames when landmarks move (0.8) was set after the checks,
   # below every seed set's value; the others are what the design seed showed and the three others kept.
+  # All seven rules then checked on seeds 707, 808, 909, never run before: every one holds (moved: frames
+  # 0.90/0.80/0.95, homing 0.88/0.95/0.90; pooled, consensus 0.966 − homing 0.914 = +0.052 [−0.026, +0.130]).
   - {metric: home_success, rule: "mean >= 0.95", where: {agent.commands.drive: by_arbiter.command},
      thesis: "with every cue as learned the arbiter brings the robot home"}
   - {metric: home_success, rule: "mean >= 0.95", where: {agent.commands.drive: by_consensus.command},
